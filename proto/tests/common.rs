@@ -7,11 +7,41 @@ use proto::{CommandFlags, CommandFrame, RobotCommand, Telemetry};
 pub fn full_frame_at_limits() -> CommandFrame {
     let mut f = CommandFrame { team: 0xFF, seq: u16::MAX, ..Default::default() };
     let recs = [
-        RobotCommand { robot_id: 0, v_left_mm_s: i16::MIN, v_right_mm_s: i16::MAX, kick_power: 0, flags: CommandFlags::empty() },
-        RobotCommand { robot_id: 255, v_left_mm_s: i16::MAX, v_right_mm_s: i16::MIN, kick_power: 255, flags: CommandFlags::KICK },
-        RobotCommand { robot_id: 1, v_left_mm_s: 0, v_right_mm_s: -1, kick_power: 1, flags: CommandFlags::KICK },
-        RobotCommand { robot_id: 2, v_left_mm_s: -1, v_right_mm_s: 0, kick_power: 254, flags: CommandFlags::empty() },
-        RobotCommand { robot_id: 3, v_left_mm_s: 1500, v_right_mm_s: -1500, kick_power: 128, flags: CommandFlags::empty() },
+        RobotCommand {
+            robot_id: 0,
+            v_left_mm_s: i16::MIN,
+            v_right_mm_s: i16::MAX,
+            kick_power: 0,
+            flags: CommandFlags::empty(),
+        },
+        RobotCommand {
+            robot_id: 255,
+            v_left_mm_s: i16::MAX,
+            v_right_mm_s: i16::MIN,
+            kick_power: 255,
+            flags: CommandFlags::KICK,
+        },
+        RobotCommand {
+            robot_id: 1,
+            v_left_mm_s: 0,
+            v_right_mm_s: -1,
+            kick_power: 1,
+            flags: CommandFlags::KICK,
+        },
+        RobotCommand {
+            robot_id: 2,
+            v_left_mm_s: -1,
+            v_right_mm_s: 0,
+            kick_power: 254,
+            flags: CommandFlags::empty(),
+        },
+        RobotCommand {
+            robot_id: 3,
+            v_left_mm_s: 1500,
+            v_right_mm_s: -1500,
+            kick_power: 128,
+            flags: CommandFlags::empty(),
+        },
     ];
     for r in recs {
         f.robots.push(r).expect("five records fit");

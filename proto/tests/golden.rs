@@ -11,7 +11,13 @@ const VECTORS: &str = include_str!("golden/vectors.txt");
 
 fn one_robot_kick() -> CommandFrame {
     let mut f = CommandFrame { team: 1, seq: 0x0102, ..Default::default() };
-    let r = RobotCommand { robot_id: 3, v_left_mm_s: 500, v_right_mm_s: -250, kick_power: 200, flags: CommandFlags::KICK };
+    let r = RobotCommand {
+        robot_id: 3,
+        v_left_mm_s: 500,
+        v_right_mm_s: -250,
+        kick_power: 200,
+        flags: CommandFlags::KICK,
+    };
     f.robots.push(r).expect("fits");
     f
 }
@@ -33,7 +39,18 @@ fn cases() -> Vec<(&'static str, Vec<u8>, Vec<u8>)> {
     }
     for (name, t) in [
         ("telemetry_limits", telemetry_at_limits()),
-        ("telemetry_typical", Telemetry { team: 1, robot_id: 2, last_seq: 700, frames_accepted: 690, frames_rejected: 10, battery_mv: 7400, kicker_ready: false }),
+        (
+            "telemetry_typical",
+            Telemetry {
+                team: 1,
+                robot_id: 2,
+                last_seq: 700,
+                frames_accepted: 690,
+                frames_rejected: 10,
+                battery_mv: 7400,
+                kicker_ready: false,
+            },
+        ),
     ] {
         let mut raw = [0; uplink::LEN];
         t.encode(&mut raw);

@@ -20,7 +20,12 @@ fn arb_command() -> impl Strategy<Value = RobotCommand> {
 }
 
 fn arb_frame() -> impl Strategy<Value = CommandFrame> {
-    (any::<u8>(), any::<u16>(), proptest::sample::subsequence((0u8..=255).collect::<Vec<_>>(), 0..=5), proptest::collection::vec(arb_command(), 5))
+    (
+        any::<u8>(),
+        any::<u16>(),
+        proptest::sample::subsequence((0u8..=255).collect::<Vec<_>>(), 0..=5),
+        proptest::collection::vec(arb_command(), 5),
+    )
         .prop_map(|(team, seq, ids, cmds)| {
             let mut f = CommandFrame { team, seq, ..Default::default() };
             for (id, mut c) in ids.into_iter().zip(cmds) {
@@ -32,11 +37,10 @@ fn arb_frame() -> impl Strategy<Value = CommandFrame> {
 }
 
 fn arb_telemetry() -> impl Strategy<Value = Telemetry> {
-    (any::<u8>(), any::<u8>(), any::<u16>(), any::<u32>(), any::<u32>(), any::<u16>(), any::<bool>()).prop_map(
-        |(team, robot_id, last_seq, frames_accepted, frames_rejected, battery_mv, kicker_ready)| Telemetry {
-            team, robot_id, last_seq, frames_accepted, frames_rejected, battery_mv, kicker_ready,
-        },
-    )
+    (any::<u8>(), any::<u8>(), any::<u16>(), any::<u32>(), any::<u32>(), any::<u16>(), any::<bool>())
+        .prop_map(|(team, robot_id, last_seq, frames_accepted, frames_rejected, battery_mv, kicker_ready)| {
+            Telemetry { team, robot_id, last_seq, frames_accepted, frames_rejected, battery_mv, kicker_ready }
+        })
 }
 
 fn raw(f: &CommandFrame) -> Vec<u8> {

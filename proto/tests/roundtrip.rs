@@ -4,8 +4,8 @@ mod common;
 
 use common::{full_frame_at_limits, telemetry_at_limits};
 use proto::{
-    CommandFlags, CommandFrame, Error, FrameDecoder, FramingError, RobotCommand, Telemetry,
-    downlink, framing, uplink,
+    CommandFlags, CommandFrame, Error, FrameDecoder, FramingError, RobotCommand, Telemetry, downlink,
+    framing, uplink,
 };
 
 fn raw(f: &CommandFrame) -> Vec<u8> {
@@ -92,10 +92,7 @@ fn each_rejection_has_its_error() {
     reseal(&mut b);
     assert_eq!(CommandFrame::decode(&b), Err(Error::WrongKind(0x02)));
 
-    assert_eq!(
-        CommandFrame::decode_for_team(&good, 3),
-        Err(Error::WrongTeam { expected: 3, found: 0xFF })
-    );
+    assert_eq!(CommandFrame::decode_for_team(&good, 3), Err(Error::WrongTeam { expected: 3, found: 0xFF }));
 
     let mut b = good.clone();
     b[5] = 6;

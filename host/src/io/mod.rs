@@ -1,0 +1,3 @@
+//! I/O at the edges of the brain.
+
+pub mod radio;

@@ -1,0 +1,116 @@
+//! The command packer: the brain's wheel commands to proto command-frame bytes.
+
+use proto::{CommandFlags, CommandFrame, RobotCommand, downlink};
+
+use crate::WheelCommand;
+
+/// Packs each tick's commands into one proto command frame, numbering the frames.
+#[derive(Debug, Clone)]
+pub struct CommandPacker {
+    team_link_id: u8,
+    seq: u16,
+}
+
+/// One tick's bytes, and what could not be sent.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Packed {
+    /// The frame as it goes on the wire (COBS and delimiter included).
+    pub bytes: Vec<u8>,
+    /// Robots whose command was dropped because it held a non-finite number; they receive
+    /// no record this tick, so their firmware holds the previous command until its failsafe.
+    pub rejected: Vec<u8>,
+}
+
+impl CommandPacker {
+    /// A packer for the link `team_link_id`, starting at sequence number 0.
+    pub fn new(team_link_id: u8) -> Self {
+        Self { team_link_id, seq: 0 }
+    }
+
+    /// Packs up to [`proto::MAX_ROBOTS`] commands (any more are dropped and reported).
+    pub fn pack(&mut self, commands: &[WheelCommand]) -> Packed {
+        let mut frame = CommandFrame { team: self.team_link_id, seq: self.seq, ..Default::default() };
+        let mut rejected = Vec::new();
+        for c in commands {
+            let record = match (mm_s(c.left_m_s), mm_s(c.right_m_s), kick_power(c.kick)) {
+                (Some(l), Some(r), Some(k)) => RobotCommand {
+                    robot_id: c.robot_id,
+                    v_left_mm_s: l,
+                    v_right_mm_s: r,
+                    kick_power: k,
+                    flags: if c.kick.is_some() { CommandFlags::KICK } else { CommandFlags::empty() },
+                },
+                _ => {
+                    rejected.push(c.robot_id);
+                    continue;
+                }
+            };
+            if frame.command_for(c.robot_id).is_some() || frame.robots.push(record).is_err() {
+                rejected.push(c.robot_id);
+            }
+        }
+        self.seq = self.seq.wrapping_add(1);
+        let mut out = [0; downlink::MAX_WIRE_LEN];
+        // Records are distinct by construction, so encoding cannot fail.
+        let bytes = frame.to_wire(&mut out).map(<[u8]>::to_vec).unwrap_or_default();
+        Packed { bytes, rejected }
+    }
+}
+
+/// m/s to the wire's mm/s, saturating at the i16 range; `None` for NaN or infinity.
+fn mm_s(v: f32) -> Option<i16> {
+    // `as` saturates, and the range check above it keeps the rounding honest.
+    v.is_finite().then(|| (v * 1000.0).round().clamp(f32::from(i16::MIN), f32::from(i16::MAX)) as i16)
+}
+
+/// A kick strength in 0..=1 to the wire's 0..=255; no kick is 0. `None` for a non-finite kick.
+fn kick_power(kick: Option<f32>) -> Option<u8> {
+    match kick {
+        None => Some(0),
+        Some(k) if k.is_finite() => Some((k.clamp(0.0, 1.0) * 255.0).round() as u8),
+        Some(_) => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proto::FrameDecoder;
+
+    fn decode(bytes: &[u8]) -> CommandFrame {
+        let mut d = FrameDecoder::<64>::new();
+        let mut out = None;
+        d.feed(bytes, |r| out = Some(CommandFrame::from_framed(r, 1).expect("valid")));
+        out.expect("one frame")
+    }
+
+    #[test]
+    fn packs_converts_and_numbers_frames() {
+        let mut p = CommandPacker::new(1);
+        let cmds = [
+            WheelCommand { robot_id: 0, left_m_s: 0.5, right_m_s: -1.25, kick: None },
+            WheelCommand { robot_id: 3, left_m_s: 100.0, right_m_s: -100.0, kick: Some(0.5) },
+        ];
+        let f = decode(&p.pack(&cmds).bytes);
+        assert_eq!(f.seq, 0);
+        assert_eq!((f.robots[0].v_left_mm_s, f.robots[0].v_right_mm_s), (500, -1250));
+        assert_eq!((f.robots[1].v_left_mm_s, f.robots[1].v_right_mm_s), (i16::MAX, i16::MIN));
+        assert!(f.robots[1].kicks() && f.robots[1].kick_power == 128);
+        assert_eq!(decode(&p.pack(&cmds).bytes).seq, 1);
+    }
+
+    #[test]
+    fn non_finite_commands_are_never_sent() {
+        let mut p = CommandPacker::new(1);
+        let cmds = [
+            WheelCommand { robot_id: 0, left_m_s: f32::NAN, right_m_s: 0.0, kick: None },
+            WheelCommand { robot_id: 1, left_m_s: 0.1, right_m_s: 0.1, kick: Some(f32::INFINITY) },
+            WheelCommand { robot_id: 2, left_m_s: 0.1, right_m_s: 0.1, kick: None },
+        ];
+        let packed = p.pack(&cmds);
+        assert_eq!(packed.rejected, vec![0, 1]);
+        let f = decode(&packed.bytes);
+        assert_eq!(f.robots.len(), 1);
+        assert_eq!(f.robots[0].robot_id, 2);
+    }
+}

@@ -1,0 +1,27 @@
+//! A rapier2d small-robot soccer field: ball, walls, differential-drive robots that run the
+//! real firmware core, a camera model and a radio model.
+//!
+//! The host talks to it as it would to a real field: it receives [`proto::msg::DetectionFrame`]s
+//! from the camera model and sends proto command bytes through the radio model. The simulator
+//! never takes wheel speeds directly.
+
+pub mod ball;
+pub mod camera;
+pub mod field;
+pub mod radio;
+pub mod robot;
+pub mod world;
+
+pub use ball::BallParams;
+pub use camera::CameraConfig;
+pub use field::Field;
+pub use radio::RadioConfig;
+pub use robot::RobotParams;
+pub use world::{BallState, RobotSetup, RobotState, Setup, Sim, SimConfig};
+
+/// Normalises an angle to (-π, π].
+pub fn wrap_angle(a: f32) -> f32 {
+    use core::f32::consts::{PI, TAU};
+    let r = (a + PI).rem_euclid(TAU) - PI;
+    if r <= -PI { r + TAU } else { r }
+}
