@@ -27,17 +27,16 @@ fi
 log "firmware-toolchain: rustup cannot add $target here; using Debian's rustc-web"
 dir="$root/.toolchain"
 mkdir -p "$dir/debs"
-pkgs=(rustc-web rust-web-src libllvm22 libstd-rust-web-1.96)
-if [ ! -x "$dir/root/usr/bin/rustc" ]; then
+pkgs=(rustc-web rust-web-src libllvm22 libstd-rust-web-1.96 libstd-rust-web-dev)
+if [ ! -f "$dir/root/.complete" ]; then
+  rm -rf "$dir/root" "$dir/debs" && mkdir -p "$dir/debs"
   command -v apt-get >/dev/null || { log "no apt-get: cannot fetch Debian's rustc-web"; exit 1; }
   [ -n "$(ls /var/lib/apt/lists/ 2>/dev/null | grep -i security)" ] || apt-get update -qq >&2
-  (cd "$dir/debs" && apt-get download -qq "${pkgs[@]}" >&2) || {
-    # The libstd package name carries the version; fall back to asking apt for rustc-web's deps.
-    (cd "$dir/debs" && apt-get download -qq rustc-web rust-web-src libllvm22 >&2
-     dep=$(apt-cache depends rustc-web | awk '/Depends: libstd-rust-web/{print $2; exit}')
-     [ -n "$dep" ] && apt-get download -qq "$dep" >&2)
-  }
+  # libstd-rust-web-1.96 is the runtime of rustc; libstd-rust-web-dev holds the host's std,
+  # which build scripts need.
+  (cd "$dir/debs" && apt-get download -qq "${pkgs[@]}" >&2)
   for d in "$dir"/debs/*.deb; do dpkg -x "$d" "$dir/root"; done
+  touch "$dir/root/.complete"
 fi
 rustc="$dir/root/usr/bin/rustc"
 libdir="$dir/root/usr/lib/x86_64-linux-gnu"
