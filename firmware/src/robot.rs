@@ -1,30 +1,92 @@
-//! One robot's core, tying the link and the failsafe together in one tick.
+//! One robot's core: radio bytes in; motor outputs, kicker level and telemetry out.
+//!
+//! Pure and hardware-free: every call takes the time, so the same core runs on the MCU, in
+//! the simulator and in tests. [`crate::hw::Robot`] applies its outputs to embedded-hal
+//! devices.
 
-use proto::RobotCommand;
+use proto::{RobotCommand, Telemetry};
 
-use crate::{Failsafe, Link};
+use crate::{
+    Failsafe, Link,
+    drive::{DriveConfig, MotorOutput, WheelDrive},
+    failsafe::DEFAULT_TIMEOUT_US,
+    kicker::{Kicker, KickerConfig},
+    time::Micros,
+};
 
-/// Wheel surface speed set-points, mm/s (+ drives the robot forward).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct WheelTargets {
-    /// Left wheel, mm/s.
-    pub left_mm_s: i16,
-    /// Right wheel, mm/s.
-    pub right_mm_s: i16,
+/// Everything that configures one robot's firmware.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RobotConfig {
+    /// This robot's id.
+    pub robot_id: u8,
+    /// This robot's team / link id.
+    pub team: u8,
+    /// Time without a valid frame after which the motors brake, µs.
+    pub failsafe_timeout_us: u32,
+    /// Both wheels' drive.
+    pub drive: DriveConfig,
+    /// The kicker.
+    pub kicker: KickerConfig,
 }
 
-/// The firmware core of one robot: radio bytes in, wheel set-points out.
+impl RobotConfig {
+    /// Defaults for robot `robot_id` of team `team`.
+    pub fn new(robot_id: u8, team: u8) -> Self {
+        Self {
+            robot_id,
+            team,
+            failsafe_timeout_us: DEFAULT_TIMEOUT_US,
+            drive: DriveConfig::default(),
+            kicker: KickerConfig::default(),
+        }
+    }
+}
+
+/// What the hardware is set to after a tick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Outputs {
+    /// Left motor.
+    pub left: MotorOutput,
+    /// Right motor.
+    pub right: MotorOutput,
+    /// Kicker solenoid energised.
+    pub kick: bool,
+}
+
+impl Outputs {
+    /// Everything off: both motors braked, kicker low.
+    pub const IDLE: Self = Self { left: MotorOutput::BRAKE, right: MotorOutput::BRAKE, kick: false };
+}
+
+/// The firmware core of one robot.
 #[derive(Debug, Clone)]
 pub struct RobotCore {
+    config: RobotConfig,
     link: Link,
     failsafe: Failsafe,
     command: Option<RobotCommand>,
+    wheels: [WheelDrive; 2],
+    kicker: Kicker,
+    telemetry_due: bool,
 }
 
 impl RobotCore {
-    /// The core of robot `robot_id` of team `team`, with the given failsafe.
-    pub const fn new(robot_id: u8, team: u8, failsafe: Failsafe) -> Self {
-        Self { link: Link::new(robot_id, team), failsafe, command: None }
+    /// A powered-up robot: motors braked until the first valid frame.
+    pub const fn new(config: RobotConfig) -> Self {
+        Self {
+            link: Link::new(config.robot_id, config.team),
+            failsafe: Failsafe::new(config.failsafe_timeout_us),
+            config,
+            command: None,
+            wheels: [WheelDrive::new(), WheelDrive::new()],
+            kicker: Kicker::new(),
+            telemetry_due: false,
+        }
+    }
+
+    /// The configuration.
+    pub const fn config(&self) -> &RobotConfig {
+        &self.config
     }
 
     /// The radio link (its counters).
@@ -32,32 +94,69 @@ impl RobotCore {
         &self.link
     }
 
-    /// Takes one radio byte received at `now_ms`.
-    pub fn on_byte(&mut self, byte: u8, now_ms: u32) {
-        if !self.failsafe.is_live(now_ms) {
+    /// The command in force, if any (`None` at power-up and after the failsafe tripped).
+    pub const fn command(&self) -> Option<&RobotCommand> {
+        self.command.as_ref()
+    }
+
+    /// Takes one radio byte received at `now`, as a UART interrupt delivers it.
+    pub fn on_byte(&mut self, byte: u8, now: Micros) {
+        if !self.failsafe.is_live(now) {
             self.link.resync();
         }
         if let Some(cmd) = self.link.push(byte) {
-            self.command = Some(cmd);
-            self.failsafe.feed(now_ms);
-        }
-    }
-
-    /// Takes a run of radio bytes received at `now_ms`.
-    pub fn on_bytes(&mut self, bytes: &[u8], now_ms: u32) {
-        for &b in bytes {
-            self.on_byte(b, now_ms);
-        }
-    }
-
-    /// The wheel set-points in force at `now_ms`: the last command, or zero when the failsafe
-    /// has tripped.
-    pub fn wheel_targets(&self, now_ms: u32) -> WheelTargets {
-        match self.command {
-            Some(c) if self.failsafe.is_live(now_ms) => {
-                WheelTargets { left_mm_s: c.v_left_mm_s, right_mm_s: c.v_right_mm_s }
+            self.failsafe.feed(now);
+            if cmd.kicks() {
+                // Refused during the recharge lockout; never queued.
+                self.kicker.request(cmd.kick_power, now, &self.config.kicker);
             }
-            _ => WheelTargets::default(),
+            self.telemetry_due |= cmd.wants_telemetry();
+            self.command = Some(cmd);
+        }
+    }
+
+    /// Takes a run of radio bytes received at `now`.
+    pub fn on_bytes(&mut self, bytes: &[u8], now: Micros) {
+        for &b in bytes {
+            self.on_byte(b, now);
+        }
+    }
+
+    /// Advances the drive and the kicker to `now` and returns what the hardware is to be set to.
+    /// When the failsafe has tripped, both motors brake at once.
+    pub fn tick(&mut self, now: Micros) -> Outputs {
+        let kick = self.kicker.is_firing(now);
+        if !self.failsafe.is_live(now) {
+            self.command = None;
+            let [l, r] = &mut self.wheels;
+            return Outputs { left: l.brake_now(now), right: r.brake_now(now), kick };
+        }
+        let (vl, vr) = self.command.map_or((0, 0), |c| (c.v_left_mm_s, c.v_right_mm_s));
+        let d = &self.config.drive;
+        let [l, r] = &mut self.wheels;
+        Outputs { left: l.update(vl, now, d), right: r.update(vr, now, d), kick }
+    }
+
+    /// The telemetry frame the host asked for, once per request; `battery_mv` from the
+    /// board's ADC.
+    pub fn take_telemetry(&mut self, battery_mv: u16, now: Micros) -> Option<Telemetry> {
+        if !core::mem::take(&mut self.telemetry_due) {
+            return None;
+        }
+        Some(self.telemetry(battery_mv, now))
+    }
+
+    /// The telemetry frame describing this robot now.
+    pub fn telemetry(&mut self, battery_mv: u16, now: Micros) -> Telemetry {
+        let s = self.link.stats();
+        Telemetry {
+            team: self.config.team,
+            robot_id: self.config.robot_id,
+            last_seq: s.last_seq,
+            frames_accepted: s.accepted,
+            frames_rejected: s.rejected,
+            battery_mv,
+            kicker_ready: self.kicker.is_ready(now, &self.config.kicker),
         }
     }
 }

@@ -11,7 +11,7 @@
 //! | 7 + 7i | 2 | v_left_mm_s | i16 LE, mm/s, + drives the wheel forward |
 //! | 9 + 7i | 2 | v_right_mm_s | i16 LE, mm/s |
 //! | 11 + 7i | 1 | kick_power | 0..=255, fraction of the kicker's full pulse |
-//! | 12 + 7i | 1 | flags | bit 0: kick; other bits reserved, must be 0 |
+//! | 12 + 7i | 1 | flags | bit 0: kick; bit 1: reply with telemetry; bits 2–7 reserved, 0 |
 //! | 6 + 7n | 2 | crc | CRC-16/IBM-3740 over bytes 0..6 + 7n, u16 LE |
 
 use heapless::Vec;
@@ -38,7 +38,10 @@ pub struct CommandFlags(u8);
 impl CommandFlags {
     /// Fire the kicker with [`RobotCommand::kick_power`].
     pub const KICK: Self = Self(1 << 0);
-    const KNOWN: u8 = Self::KICK.0;
+    /// Answer this frame with a telemetry frame (the host polls one robot at a time, so the
+    /// robots never talk over each other on the shared channel).
+    pub const TELEMETRY: Self = Self(1 << 1);
+    const KNOWN: u8 = Self::KICK.0 | Self::TELEMETRY.0;
 
     /// No flag set.
     pub const fn empty() -> Self {
@@ -84,6 +87,11 @@ impl RobotCommand {
     /// Whether this command fires the kicker.
     pub const fn kicks(&self) -> bool {
         self.flags.contains(CommandFlags::KICK)
+    }
+
+    /// Whether the host asks this robot for a telemetry frame.
+    pub const fn wants_telemetry(&self) -> bool {
+        self.flags.contains(CommandFlags::TELEMETRY)
     }
 }
 

@@ -105,11 +105,11 @@ fn each_rejection_has_its_error() {
     assert_eq!(CommandFrame::decode(&b), Err(Error::DuplicateRobot(0)));
 
     let mut b = good.clone();
-    b[12] = 0x81;
+    b[12] = 0x85;
     reseal(&mut b);
-    assert_eq!(CommandFrame::decode(&b), Err(Error::ReservedFlags(0x81)));
+    assert_eq!(CommandFrame::decode(&b), Err(Error::ReservedFlags(0x85)));
 
-    assert_eq!(CommandFlags::from_bits(0x02), Err(Error::ReservedFlags(0x02)));
+    assert_eq!(CommandFlags::from_bits(0x04), Err(Error::ReservedFlags(0x04)));
 }
 
 #[test]

@@ -1,7 +1,9 @@
-//! Differential-drive robots: a rigid body pushed by forces at its two wheels, with a
-//! first-order motor model, a traction limit and lateral grip. Each robot runs the real
-//! firmware core, which turns radio bytes into wheel set-points.
+//! Differential-drive robots: a rigid body pushed by forces at its two wheels, with a motor
+//! model (PWM duty to a steady wheel speed, a first-order lag towards it, saturation), a
+//! traction limit and lateral grip. Each robot runs the real firmware core, which turns radio
+//! bytes into PWM duty and H-bridge directions; the motor model takes those, never speeds.
 
+use firmware::drive::{DUTY_SCALE, Direction, MotorOutput};
 use rapier2d::prelude::{RigidBody, Vector};
 
 /// Physical parameters of one robot.
@@ -15,8 +17,10 @@ pub struct RobotParams {
     pub half_track: f32,
     /// Time constant of a wheel's speed following its set-point, s.
     pub motor_time_constant: f32,
-    /// Top wheel surface speed the motors reach, m/s.
-    pub max_wheel_speed: f32,
+    /// Wheel surface speed at full duty with no load, m/s.
+    pub no_load_speed: f32,
+    /// Duty fraction below which the motor does not overcome stiction.
+    pub stiction_duty: f32,
     /// Tyre-carpet friction coefficient: bounds the traction and the lateral grip.
     pub friction: f32,
 }
@@ -28,7 +32,8 @@ impl Default for RobotParams {
             mass: 1.5,
             half_track: 0.065,
             motor_time_constant: 0.08,
-            max_wheel_speed: 1.5,
+            no_load_speed: 2.0,
+            stiction_duty: 0.08,
             friction: 0.8,
         }
     }
@@ -43,19 +48,34 @@ fn axes(body: &RigidBody) -> (Vector, Vector) {
     (Vector::new(c, s), Vector::new(-s, c))
 }
 
-/// Applies, for one physics step of `dt` seconds, the wheel forces that drive the wheels
-/// towards `targets_m_s` (left, right surface speeds) and the lateral grip that keeps the
-/// robot from sliding sideways. Forces are added; the caller resets them each step.
-pub fn apply_drive(body: &mut RigidBody, params: &RobotParams, targets_m_s: (f32, f32), dt: f32) {
+impl RobotParams {
+    /// The wheel speed a motor settles at for a PWM output, m/s: zero below the stiction duty,
+    /// linear above it up to the no-load speed; braked is zero.
+    pub fn steady_speed(&self, out: MotorOutput) -> f32 {
+        let duty = f32::from(out.duty) / f32::from(DUTY_SCALE);
+        let span = (1.0 - self.stiction_duty).max(1e-3);
+        let speed = self.no_load_speed * ((duty - self.stiction_duty) / span).clamp(0.0, 1.0);
+        match out.direction {
+            Direction::Forward => speed,
+            Direction::Reverse => -speed,
+            Direction::Brake => 0.0,
+        }
+    }
+}
+
+/// Applies, for one physics step of `dt` seconds, the wheel forces that drive each wheel
+/// towards the speed its motor output settles at, and the lateral grip that keeps the robot
+/// from sliding sideways. Forces are added; the caller resets them each step.
+pub fn apply_drive(body: &mut RigidBody, params: &RobotParams, motors: (MotorOutput, MotorOutput), dt: f32) {
     let (fwd, left) = axes(body);
     let c = body.translation();
     let m = params.mass;
     // Each wheel carries half the weight, so half the traction.
     let traction = params.friction * m * G / 2.0;
-    for (side, target) in [(1.0f32, targets_m_s.0), (-1.0, targets_m_s.1)] {
+    for (side, motor) in [(1.0f32, motors.0), (-1.0, motors.1)] {
         let p = c + left * (side * params.half_track);
         let speed = body.velocity_at_point(p).dot(fwd);
-        let target = target.clamp(-params.max_wheel_speed, params.max_wheel_speed);
+        let target = params.steady_speed(motor);
         let f = ((m / 2.0) * (target - speed) / params.motor_time_constant).clamp(-traction, traction);
         body.add_force_at_point(fwd * f, p, true);
     }

@@ -1,6 +1,6 @@
 //! The simulated field: rapier2d stepping, the robots' firmware, the camera and the radio.
 
-use firmware::{Failsafe, RobotCore};
+use firmware::{RobotConfig, RobotCore, drive::DriveConfig, kicker::KickerConfig};
 use proto::msg::{BallDetection, DetectionFrame, RobotDetection, TeamColor};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
@@ -26,8 +26,12 @@ pub struct SimConfig {
     pub radio: RadioConfig,
     /// Physics steps per second; the robots' firmware runs once per step.
     pub physics_hz: f64,
-    /// The firmware's failsafe timeout, ms.
-    pub failsafe_timeout_ms: u32,
+    /// The firmware's failsafe timeout, µs.
+    pub failsafe_timeout_us: u32,
+    /// The firmware's drive configuration (every robot's).
+    pub drive: DriveConfig,
+    /// The firmware's kicker configuration (every robot's).
+    pub kicker: KickerConfig,
     /// Seed of every random draw.
     pub seed: u64,
 }
@@ -41,7 +45,9 @@ impl Default for SimConfig {
             camera: CameraConfig::default(),
             radio: RadioConfig::default(),
             physics_hz: 240.0,
-            failsafe_timeout_ms: firmware::failsafe::DEFAULT_TIMEOUT_MS,
+            failsafe_timeout_us: firmware::failsafe::DEFAULT_TIMEOUT_US,
+            drive: DriveConfig::default(),
+            kicker: KickerConfig::default(),
             seed: 0,
         }
     }
@@ -172,7 +178,13 @@ impl Sim {
                         .restitution(0.2)
                         .friction(0.3),
                 );
-                let core = RobotCore::new(s.id, s.team as u8, Failsafe::new(config.failsafe_timeout_ms));
+                let core = RobotCore::new(RobotConfig {
+                    robot_id: s.id,
+                    team: s.team as u8,
+                    failsafe_timeout_us: config.failsafe_timeout_us,
+                    drive: config.drive,
+                    kicker: config.kicker,
+                });
                 SimRobot { team: s.team, id: s.id, body, core }
             })
             .collect();
@@ -207,22 +219,22 @@ impl Sim {
     /// Advances one physics step. Returns the camera frame that reaches the host during it.
     pub fn step(&mut self) -> Option<DetectionFrame> {
         let now = self.time();
-        let now_ms = (now * 1000.0) as u32;
+        // The firmware's free-running microsecond clock (wraps like the MCU's).
+        let now_us = (self.steps as f64 * 1e6 / self.config.physics_hz) as u64 as u32;
         for (team, channel) in [TeamColor::Yellow, TeamColor::Blue].into_iter().zip(&mut self.radio) {
             let robots = &mut self.robots;
             channel.deliver_due(now, |bytes| {
                 for r in robots.iter_mut().filter(|r| r.team == team) {
-                    r.core.on_bytes(bytes, now_ms);
+                    r.core.on_bytes(bytes, now_us);
                 }
             });
         }
         let dt = self.world.integration_parameters.dt;
-        for r in &self.robots {
-            let w = r.core.wheel_targets(now_ms);
-            let targets = (f32::from(w.left_mm_s) / 1000.0, f32::from(w.right_mm_s) / 1000.0);
+        for r in &mut self.robots {
+            let out = r.core.tick(now_us);
             let body = &mut self.world.bodies[r.body];
             body.reset_forces(false);
-            apply_drive(body, &self.config.robot, targets, dt);
+            apply_drive(body, &self.config.robot, (out.left, out.right), dt);
         }
         self.apply_rolling_friction(dt);
         self.world.step();

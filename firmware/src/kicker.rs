@@ -1,0 +1,98 @@
+//! The kicker: kick power to a solenoid pulse, clamped to a maximum, with a recharge lockout.
+//!
+//! A kick is fired only when the command asks for it and the capacitor has recharged; a kick
+//! asked for during the lockout is refused, not queued, so a stale command never fires later.
+//! The link takes each frame once (sequence numbers), so one command fires at most one pulse.
+
+use crate::time::{Micros, elapsed};
+
+/// Kicker timing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KickerConfig {
+    /// Pulse at full power (kick_power 255), µs; longer pulses are never produced.
+    pub max_pulse_us: u32,
+    /// After a pulse starts, kicks are refused for this long while the capacitor recharges, µs.
+    pub recharge_us: u32,
+}
+
+impl Default for KickerConfig {
+    fn default() -> Self {
+        Self { max_pulse_us: 10_000, recharge_us: 2_000_000 }
+    }
+}
+
+/// Kicker state. At power-up the capacitor is taken as charged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Kicker {
+    /// Start and length of the last pulse.
+    last: Option<(Micros, u32)>,
+}
+
+impl Kicker {
+    /// A charged kicker.
+    pub const fn new() -> Self {
+        Self { last: None }
+    }
+
+    /// Whether a kick would fire at `now`.
+    pub fn is_ready(&mut self, now: Micros, cfg: &KickerConfig) -> bool {
+        match self.last {
+            Some((start, _)) if elapsed(now, start) < cfg.recharge_us => false,
+            _ => {
+                self.last = None; // forget it, so a clock wrap cannot bring the lockout back
+                true
+            }
+        }
+    }
+
+    /// Asks for a kick of `power` (0..=255) at `now`. Returns the pulse length if it fires.
+    pub fn request(&mut self, power: u8, now: Micros, cfg: &KickerConfig) -> Option<u32> {
+        if power == 0 || !self.is_ready(now, cfg) {
+            return None;
+        }
+        let pulse = cfg.max_pulse_us.saturating_mul(u32::from(power)) / 255;
+        self.last = Some((now, pulse));
+        Some(pulse)
+    }
+
+    /// Whether the solenoid is energised at `now`.
+    pub fn is_firing(&self, now: Micros) -> bool {
+        self.last.is_some_and(|(start, len)| elapsed(now, start) < len)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pulse_length_scales_with_power_and_is_clamped() {
+        let c = KickerConfig::default();
+        assert_eq!(Kicker::new().request(255, 0, &c), Some(10_000));
+        assert_eq!(Kicker::new().request(128, 0, &c), Some(10_000 * 128 / 255));
+        assert_eq!(Kicker::new().request(0, 0, &c), None, "power 0 is no kick");
+    }
+
+    #[test]
+    fn pin_is_high_for_exactly_the_pulse() {
+        let c = KickerConfig::default();
+        let mut k = Kicker::new();
+        k.request(255, 1000, &c);
+        assert!(k.is_firing(1000));
+        assert!(k.is_firing(10_999));
+        assert!(!k.is_firing(11_000));
+    }
+
+    #[test]
+    fn recharge_lockout_refuses_kicks() {
+        let c = KickerConfig::default();
+        let mut k = Kicker::new();
+        assert!(k.request(200, 0, &c).is_some());
+        assert!(!k.is_ready(1_999_999, &c));
+        assert_eq!(k.request(200, 1_000_000, &c), None);
+        assert_eq!(k.request(200, 1_999_999, &c), None);
+        assert!(!k.is_firing(1_999_999), "a refused kick fires nothing");
+        assert!(k.is_ready(2_000_000, &c));
+        assert!(k.request(200, 2_000_000, &c).is_some());
+    }
+}

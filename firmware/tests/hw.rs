@@ -1,0 +1,123 @@
+//! The hardware seam with embedded-hal-mock: exactly which pins and duties are written, when.
+
+mod common;
+
+use common::{TestClock, drive, kick, wire};
+use embedded_hal_mock::eh1::{
+    MockError,
+    digital::{Mock as Pin, State, Transaction as P},
+    pwm::{Mock as Pwm, Transaction as D},
+};
+use firmware::{
+    RobotConfig, RobotCore,
+    drive::{Direction, DriveConfig, MotorOutput},
+    hw::{HwError, Motor, Robot},
+};
+
+const MAX: u16 = 10_000;
+
+fn set(duty: u16) -> Vec<D> {
+    vec![D::max_duty_cycle(MAX), D::set_duty_cycle(duty)]
+}
+
+fn fwd(duty: u16) -> MotorOutput {
+    MotorOutput { duty, direction: Direction::Forward }
+}
+
+#[test]
+fn motor_writes_only_changes_and_cuts_duty_before_switching_direction() {
+    let mut pwm_t = set(500);
+    pwm_t.extend(set(1000));
+    pwm_t.push(D::set_duty_cycle(0)); // fully off before the bridge switches to brake
+    pwm_t.extend(set(300));
+    let pwm = Pwm::new(&pwm_t);
+    let a = Pin::new(&[P::set(State::High), P::set(State::High), P::set(State::Low)]);
+    let b = Pin::new(&[P::set(State::Low), P::set(State::High), P::set(State::High)]);
+    let mut m = Motor::new(pwm, a, b);
+    m.apply(fwd(500)).expect("ok");
+    m.apply(fwd(500)).expect("ok"); // unchanged: nothing written
+    m.apply(fwd(1000)).expect("ok"); // duty only
+    m.apply(MotorOutput::BRAKE).expect("ok");
+    m.apply(MotorOutput { duty: 300, direction: Direction::Reverse }).expect("ok");
+    let (mut pwm, mut a, mut b) = m.release();
+    pwm.done();
+    a.done();
+    b.done();
+}
+
+#[test]
+fn hardware_errors_are_reported() {
+    let pwm = Pwm::new(&[]);
+    let a = Pin::new(&[P::set(State::High).with_error(MockError::Io(std::io::ErrorKind::Other))]);
+    let b = Pin::new(&[]);
+    let mut m = Motor::new(pwm, a, b);
+    assert_eq!(m.apply(fwd(1)), Err(HwError::Pin));
+    let (mut pwm, mut a, mut b) = m.release();
+    pwm.done();
+    a.done();
+    b.done();
+}
+
+type M = Motor<Pwm, Pin, Pin>;
+
+/// A robot whose mocks expect: idle at power-up, driving (left forward, right reverse) with the
+/// kicker pulsing, kicker low after the pulse, and both motors braked by the failsafe.
+#[test]
+fn robot_drives_kicks_and_fails_safe_on_the_pins() {
+    let cfg = RobotConfig {
+        drive: DriveConfig { slew_per_ms: 20_000, ..DriveConfig::default() },
+        ..RobotConfig::new(0, 3)
+    };
+    let duty = DriveConfig::default().duty_for(1000) as u16;
+    let brake_then = |run: Direction| -> (Vec<D>, Vec<P>, Vec<P>) {
+        let mut d = set(0);
+        d.extend(set(duty));
+        d.push(D::set_duty_cycle(0));
+        let (a, b) =
+            if run == Direction::Forward { (State::High, State::Low) } else { (State::Low, State::High) };
+        let pa = vec![P::set(State::High), P::set(a), P::set(State::High)];
+        let pb = vec![P::set(State::High), P::set(b), P::set(State::High)];
+        (d, pa, pb)
+    };
+    let (ld, la, lb) = brake_then(Direction::Forward);
+    let (rd, ra, rb) = brake_then(Direction::Reverse);
+    let left: M = Motor::new(Pwm::new(&ld), Pin::new(&la), Pin::new(&lb));
+    let right: M = Motor::new(Pwm::new(&rd), Pin::new(&ra), Pin::new(&rb));
+    let kicker = Pin::new(&[P::set(State::Low), P::set(State::High), P::set(State::Low)]);
+    let mut robot = Robot::new(RobotCore::new(cfg), left, right, kicker);
+    let clock = TestClock::default();
+
+    robot.poll(&clock).expect("idle at power-up");
+    clock.set(1_000);
+    let mut cmd = kick(0, 255);
+    cmd.v_left_mm_s = 1000;
+    cmd.v_right_mm_s = -1000;
+    for b in wire(3, 1, &[cmd]) {
+        robot.on_byte(b, &clock);
+    }
+    clock.set(2_000);
+    let out = robot.poll(&clock).expect("drive");
+    assert!(out.kick);
+    clock.set(10_999);
+    assert!(robot.poll(&clock).expect("still kicking").kick);
+    clock.set(11_000);
+    assert!(!robot.poll(&clock).expect("pulse over").kick, "10 ms pulse from t = 1 ms");
+    clock.set(100_999);
+    robot.poll(&clock).expect("still live");
+    clock.set(101_000);
+    robot.poll(&clock).expect("failsafe");
+    // A frame for another robot of the team does not wake it.
+    for b in wire(3, 2, &[drive(1, 1000, 1000)]) {
+        robot.on_byte(b, &clock);
+    }
+    clock.set(102_000);
+    robot.poll(&clock).expect("still braked");
+    let (_, left, right, mut kicker) = robot.release();
+    for m in [left, right] {
+        let (mut pwm, mut a, mut b) = m.release();
+        pwm.done();
+        a.done();
+        b.done();
+    }
+    kicker.done();
+}
