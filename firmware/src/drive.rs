@@ -23,17 +23,21 @@ pub struct DriveConfig {
 
 impl Default for DriveConfig {
     fn default() -> Self {
-        Self {
-            top_speed_mm_s: 2000,
-            deadband_mm_s: 10,
-            min_duty: 800,
-            slew_per_ms: 200,
-            reverse_brake_us: 10_000,
-        }
+        Self::DEFAULT
     }
 }
 
 impl DriveConfig {
+    /// The defaults: 2 m/s at full duty, 10 mm/s deadband, 8 % minimum duty, full scale in
+    /// 50 ms, 10 ms of brake before a reversal.
+    pub const DEFAULT: Self = Self {
+        top_speed_mm_s: 2000,
+        deadband_mm_s: 10,
+        min_duty: 800,
+        slew_per_ms: 200,
+        reverse_brake_us: 10_000,
+    };
+
     /// The steady duty for a speed command, signed, /10 000 (before slew limiting).
     pub fn duty_for(&self, v_mm_s: i16) -> i32 {
         let top = i32::from(self.top_speed_mm_s.max(1));

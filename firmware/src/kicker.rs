@@ -17,8 +17,13 @@ pub struct KickerConfig {
 
 impl Default for KickerConfig {
     fn default() -> Self {
-        Self { max_pulse_us: 10_000, recharge_us: 2_000_000 }
+        Self::DEFAULT
     }
+}
+
+impl KickerConfig {
+    /// The defaults: a 10 ms pulse at full power, 2 s of recharge.
+    pub const DEFAULT: Self = Self { max_pulse_us: 10_000, recharge_us: 2_000_000 };
 }
 
 /// Kicker state. At power-up the capacitor is taken as charged.

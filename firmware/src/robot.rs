@@ -31,13 +31,13 @@ pub struct RobotConfig {
 
 impl RobotConfig {
     /// Defaults for robot `robot_id` of team `team`.
-    pub fn new(robot_id: u8, team: u8) -> Self {
+    pub const fn new(robot_id: u8, team: u8) -> Self {
         Self {
             robot_id,
             team,
             failsafe_timeout_us: DEFAULT_TIMEOUT_US,
-            drive: DriveConfig::default(),
-            kicker: KickerConfig::default(),
+            drive: DriveConfig::DEFAULT,
+            kicker: KickerConfig::DEFAULT,
         }
     }
 }

@@ -1,0 +1,122 @@
+//! The firmware image for an STM32F411CEU6 "Black Pill" (WeAct, 25 MHz crystal) driving a
+//! TB6612FNG dual H-bridge, a kicker solenoid through a MOSFET, and a transparent serial radio
+//! module (HC-12, APC220 or similar) at 115200 baud.
+//!
+//! Pin map (also in firmware/README.md):
+//!
+//! | function | pin | peripheral |
+//! |---|---|---|
+//! | radio RX (module TX) | PA10 | USART1 RX |
+//! | radio TX (module RX) | PA9 | USART1 TX |
+//! | left motor PWM (PWMA) | PA6 | TIM3 CH1, 20 kHz |
+//! | right motor PWM (PWMB) | PA7 | TIM3 CH2, 20 kHz |
+//! | left bridge AIN1 / AIN2 | PB0 / PB1 | GPIO |
+//! | right bridge BIN1 / BIN2 | PB10 / PB12 | GPIO |
+//! | bridge standby (STBY) | PB13 | GPIO, high once the outputs are braked |
+//! | kicker gate | PB14 | GPIO, high while the solenoid fires |
+//!
+//! The robot id and team are build-time constants below; TIM5 (32-bit, 1 MHz) is the clock.
+#![no_std]
+#![no_main]
+
+use cortex_m_rt::entry;
+use embedded_hal_nb::serial::{Read, Write};
+use firmware::{
+    Micros, Monotonic, RobotConfig, RobotCore,
+    hw::{Motor, Robot},
+};
+use stm32f4xx_hal::{
+    gpio::{Output, PB0, PB1, PB10, PB12, PB14},
+    pac,
+    prelude::*,
+    rcc::Config,
+    timer::{CounterUs, PwmChannel},
+};
+
+type LeftMotor = Motor<PwmChannel<pac::TIM3, 0>, PB0<Output>, PB1<Output>>;
+type RightMotor = Motor<PwmChannel<pac::TIM3, 1>, PB10<Output>, PB12<Output>>;
+
+/// This robot's id (set per robot before flashing).
+const ROBOT_ID: u8 = 0;
+/// This team's link id.
+const TEAM: u8 = 0;
+/// No battery divider is read yet: telemetry reports 0 mV, meaning "not measured".
+const BATTERY_MV: u16 = 0;
+
+/// TIM5 counting microseconds over its full 32 bits.
+struct Tim5Clock(CounterUs<pac::TIM5>);
+
+impl Monotonic for Tim5Clock {
+    fn now_us(&self) -> Micros {
+        self.0.now().ticks()
+    }
+}
+
+#[entry]
+fn main() -> ! {
+    let Some(dp) = pac::Peripherals::take() else { halt() };
+    let mut rcc = dp.RCC.freeze(Config::hse(25.MHz()).sysclk(96.MHz()));
+    let gpioa = dp.GPIOA.split(&mut rcc);
+    let gpiob = dp.GPIOB.split(&mut rcc);
+
+    let mut counter = dp.TIM5.counter_us(&mut rcc);
+    // The longest period TIM5 takes: it wraps after 2^32 - 1 µs (71.6 min).
+    if counter.start(fugit::TimerDurationU32::from_ticks(u32::MAX)).is_err() {
+        halt()
+    }
+    let clock = Tim5Clock(counter);
+
+    let Ok(serial) = dp.USART1.serial((gpioa.pa9, gpioa.pa10), 115_200.bps(), &mut rcc) else { halt() };
+    let (mut tx, mut rx) = serial.split();
+
+    let (_, (ch1, ch2, ..)) = dp.TIM3.pwm_hz(20.kHz(), &mut rcc);
+    let mut pwm_left = ch1.with(gpioa.pa6);
+    let mut pwm_right = ch2.with(gpioa.pa7);
+    pwm_left.enable();
+    pwm_right.enable();
+    let left = Motor::new(pwm_left, gpiob.pb0.into_push_pull_output(), gpiob.pb1.into_push_pull_output());
+    let right = Motor::new(pwm_right, gpiob.pb10.into_push_pull_output(), gpiob.pb12.into_push_pull_output());
+    let kicker = gpiob.pb14.into_push_pull_output();
+    let mut standby = gpiob.pb13.into_push_pull_output();
+
+    // In a static, so that the image's static RAM counts the whole robot state.
+    let Some(robot) = cortex_m::singleton!(: Robot<LeftMotor, RightMotor, PB14<Output>> =
+        Robot::new(RobotCore::new(RobotConfig::new(ROBOT_ID, TEAM)), left, right, kicker))
+    else {
+        halt()
+    };
+    // Brake both motors and lower the kicker before the bridge leaves standby. GPIO and PWM
+    // writes on this chip cannot fail.
+    let _ = robot.poll(&clock);
+    standby.set_high();
+
+    let mut wire = [0; proto::uplink::MAX_WIRE_LEN];
+    loop {
+        // Drain the receive register; a framing or overrun error drops the byte, and the
+        // frame it belonged to then fails its CRC.
+        loop {
+            match rx.read() {
+                Ok(b) => robot.on_byte(b, &clock),
+                Err(nb::Error::WouldBlock) => break,
+                Err(nb::Error::Other(_)) => {}
+            }
+        }
+        let _ = robot.poll(&clock);
+        if let Some(t) = robot.core.take_telemetry(BATTERY_MV, clock.now_us()) {
+            for &b in t.to_wire(&mut wire) {
+                let _ = nb::block!(tx.write(b));
+            }
+        }
+    }
+}
+
+fn halt() -> ! {
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    halt()
+}

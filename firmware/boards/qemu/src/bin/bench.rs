@@ -1,0 +1,58 @@
+//! Instruction-count bench: decodes one full 5-robot command frame byte by byte and applies it
+//! (one tick), between the markers `bench_start` and `bench_end`. scripts/firmware-budget.sh
+//! runs it in QEMU with one instruction per translation block and counts the instructions
+//! executed from one marker to the other. It exits through semihosting.
+#![no_std]
+#![no_main]
+
+use cortex_m_rt::entry;
+use cortex_m_semihosting::debug;
+use firmware::{RobotConfig, RobotCore};
+use proto::{CommandFlags, CommandFrame, RobotCommand, downlink};
+
+#[unsafe(no_mangle)]
+#[inline(never)]
+extern "C" fn bench_start() {
+    cortex_m::asm::nop();
+}
+
+#[unsafe(no_mangle)]
+#[inline(never)]
+extern "C" fn bench_end() {
+    cortex_m::asm::nop();
+}
+
+#[entry]
+fn main() -> ! {
+    let mut frame = CommandFrame { team: 0, seq: 7, ..Default::default() };
+    for id in 0..5u8 {
+        let v = 300 * i16::from(id) - 600;
+        let r = RobotCommand {
+            robot_id: id,
+            v_left_mm_s: v,
+            v_right_mm_s: -v,
+            kick_power: 200,
+            flags: CommandFlags::KICK,
+        };
+        let _ = frame.robots.push(r);
+    }
+    let mut wire = [0; downlink::MAX_WIRE_LEN];
+    let bytes = frame.to_wire(&mut wire).unwrap_or(&[]);
+    let mut core = RobotCore::new(RobotConfig::new(4, 0));
+    core.tick(0);
+    bench_start();
+    for &b in core::hint::black_box(bytes) {
+        core.on_byte(b, 1000);
+    }
+    let out = core.tick(2000);
+    bench_end();
+    let ok = out.kick && out.left.duty != 0;
+    debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+    loop {}
+}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    debug::exit(debug::EXIT_FAILURE);
+    loop {}
+}

@@ -1,0 +1,57 @@
+//! A microsecond clock from SysTick: a 1 kHz interrupt counts milliseconds, the counter's
+//! current value gives the microseconds within one.
+
+use core::sync::atomic::{AtomicU32, Ordering};
+
+use cortex_m::peripheral::{SYST, syst::SystClkSource};
+use firmware::{Micros, Monotonic};
+
+use crate::SYSCLK_HZ;
+
+const RELOAD: u32 = SYSCLK_HZ / 1000 - 1;
+static MILLIS: AtomicU32 = AtomicU32::new(0);
+
+/// Counts one millisecond; call from the SysTick exception.
+pub fn on_systick() {
+    MILLIS.fetch_add(1, Ordering::Relaxed);
+}
+
+/// The SysTick clock.
+pub struct SysTickClock {
+    _syst: SYST,
+}
+
+impl core::fmt::Debug for SysTickClock {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("SysTickClock")
+    }
+}
+
+impl SysTickClock {
+    /// Starts SysTick at 1 kHz from the core clock, with its interrupt.
+    pub fn start(mut syst: SYST) -> Self {
+        syst.set_clock_source(SystClkSource::Core);
+        syst.set_reload(RELOAD);
+        syst.clear_current();
+        syst.enable_interrupt();
+        syst.enable_counter();
+        Self { _syst: syst }
+    }
+}
+
+/// Now, µs, from the SysTick count (usable without the handle, for the report fakes).
+pub fn now_us() -> Micros {
+    loop {
+        let ms = MILLIS.load(Ordering::Acquire);
+        let cvr = SYST::get_current();
+        if MILLIS.load(Ordering::Acquire) == ms {
+            return ms.wrapping_mul(1000).wrapping_add((RELOAD - cvr.min(RELOAD)) / (SYSCLK_HZ / 1_000_000));
+        }
+    }
+}
+
+impl Monotonic for SysTickClock {
+    fn now_us(&self) -> Micros {
+        now_us()
+    }
+}

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Prints "<flash bytes> <static RAM bytes>" of an ARM ELF image: flash is every allocated
+# section loaded from flash (vector table, code, read-only data, the initial values of .data);
+# static RAM is .data + .bss + .uninit. Uses readelf, which reads any ELF whatever the host.
+set -euo pipefail
+flash=0 ram=0
+while read -r name type _addr _off size _es flags _rest; do
+  [[ "$flags" == *A* ]] || continue
+  n=$((16#$size))
+  case "$name" in
+    .data) flash=$((flash + n)); ram=$((ram + n)) ;;
+    *) if [ "$type" = NOBITS ]; then ram=$((ram + n)); else flash=$((flash + n)); fi ;;
+  esac
+done < <(readelf -S -W "$1" | sed -n 's/^ *\[ *[0-9]*\] //p')
+echo "$flash $ram"
