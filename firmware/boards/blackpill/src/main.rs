@@ -22,8 +22,9 @@
 use cortex_m_rt::entry;
 use embedded_hal_nb::serial::{Read, Write};
 use firmware::{
-    Micros, Monotonic, RobotConfig, RobotCore,
+    Micros, Monotonic, RobotConfig, RobotCore, Ticker,
     hw::{Motor, Robot},
+    time::CONTROL_PERIOD_US,
 };
 use stm32f4xx_hal::{
     gpio::{Output, PB0, PB1, PB10, PB12, PB14},
@@ -91,6 +92,7 @@ fn main() -> ! {
     standby.set_high();
 
     let mut wire = [0; proto::uplink::MAX_WIRE_LEN];
+    let mut control = Ticker::new(CONTROL_PERIOD_US);
     loop {
         // Drain the receive register; a framing or overrun error drops the byte, and the
         // frame it belonged to then fails its CRC.
@@ -101,8 +103,11 @@ fn main() -> ! {
                 Err(nb::Error::Other(_)) => {}
             }
         }
-        let _ = robot.poll(&clock);
-        if let Some(t) = robot.core.take_telemetry(BATTERY_MV, clock.now_us()) {
+        let now = clock.now_us();
+        if control.due(now) {
+            let _ = robot.poll(&clock);
+        }
+        if let Some(t) = robot.core.take_telemetry(BATTERY_MV, now) {
             for &b in t.to_wire(&mut wire) {
                 let _ = nb::block!(tx.write(b));
             }

@@ -7,8 +7,9 @@
 
 use cortex_m_rt::{entry, exception};
 use firmware::{
-    RobotConfig, RobotCore,
+    Monotonic, RobotConfig, RobotCore, Ticker,
     hw::{Motor, Robot},
+    time::CONTROL_PERIOD_US,
 };
 use qemu::{
     BAUD, SYSCLK_HZ, UART0,
@@ -47,13 +48,24 @@ fn main() -> ! {
     };
     report::line("boot", u32::from(ROBOT_ID));
     let mut wire = [0; proto::uplink::MAX_WIRE_LEN];
+    let mut control = Ticker::new(CONTROL_PERIOD_US);
+    let mut accepted = 0;
     loop {
         while let Some(b) = radio.try_read() {
             robot.on_byte(b, &clock);
         }
-        // The fakes cannot fail.
-        let _ = robot.poll(&clock);
-        if let Some(t) = robot.core.take_telemetry(BATTERY_MV, firmware::Monotonic::now_us(&clock)) {
+        let stats = robot.core.link().stats();
+        if stats.accepted != accepted {
+            // Reported so that a test can time the failsafe from the last frame taken.
+            accepted = stats.accepted;
+            report::line("rx", u32::from(stats.last_seq));
+        }
+        let now = clock.now_us();
+        if control.due(now) {
+            // The fakes cannot fail.
+            let _ = robot.poll(&clock);
+        }
+        if let Some(t) = robot.core.take_telemetry(BATTERY_MV, now) {
             radio.write_all(t.to_wire(&mut wire));
         }
     }

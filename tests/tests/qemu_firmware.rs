@@ -1,0 +1,283 @@
+//! The real firmware image in QEMU (`mps2-an386`, Cortex-M4): proto frames in on UART0, every
+//! PWM and pin change read back from UART1, telemetry back on UART0.
+//!
+//! Needs `qemu-system-arm` and the image built by `scripts/build-firmware.sh`. Without them the
+//! test prints that it was skipped; with `REQUIRE_QEMU=1` (as `.ci/run` sets) it fails instead.
+
+use std::{
+    collections::HashMap,
+    io::{BufRead, BufReader, Read, Write},
+    os::unix::net::{UnixListener, UnixStream},
+    path::{Path, PathBuf},
+    process::{Child, Command, Stdio},
+    sync::mpsc,
+    thread,
+    time::{Duration, Instant},
+};
+
+use firmware::drive::DriveConfig;
+use proto::{CommandFlags, CommandFrame, FrameDecoder, RobotCommand, Telemetry, downlink};
+
+/// The image's robot id and team (firmware/boards/qemu/src/main.rs).
+const ROBOT: u8 = 1;
+const TEAM: u8 = 0;
+
+/// One report line: firmware time (µs), what changed, its new value.
+#[derive(Debug, Clone, PartialEq)]
+struct Change {
+    t_us: u64,
+    name: String,
+    value: u32,
+}
+
+struct Qemu {
+    child: Child,
+    radio: UnixStream,
+    changes: mpsc::Receiver<Change>,
+    _dir: TempDir,
+}
+
+impl Drop for Qemu {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+struct TempDir(PathBuf);
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("workspace root").to_path_buf()
+}
+
+/// The image and the emulator, or why the test cannot run.
+fn prerequisites() -> Result<(PathBuf, PathBuf), String> {
+    let elf = std::env::var_os("FIRMWARE_QEMU_ELF").map(PathBuf::from).unwrap_or_else(|| {
+        workspace_root().join("firmware/boards/target/thumbv7em-none-eabihf/release/qemu")
+    });
+    if !elf.is_file() {
+        return Err(format!("no firmware image at {} (run scripts/build-firmware.sh)", elf.display()));
+    }
+    let qemu = std::env::var_os("PATH")
+        .into_iter()
+        .flat_map(|p| std::env::split_paths(&p).collect::<Vec<_>>())
+        .map(|d| d.join("qemu-system-arm"))
+        .find(|p| p.is_file())
+        .ok_or("qemu-system-arm is not installed (Debian: apt-get install qemu-system-arm)")?;
+    Ok((elf, qemu))
+}
+
+fn accept(listener: &UnixListener, child: &mut Child, what: &str) -> UnixStream {
+    listener.set_nonblocking(true).expect("nonblocking");
+    let deadline = Instant::now() + Duration::from_secs(20);
+    loop {
+        match listener.accept() {
+            Ok((s, _)) => {
+                s.set_nonblocking(false).expect("blocking");
+                return s;
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                if let Ok(Some(status)) = child.try_wait() {
+                    panic!("qemu exited before connecting {what}: {status}");
+                }
+                assert!(Instant::now() < deadline, "qemu did not connect {what}");
+                thread::sleep(Duration::from_millis(10));
+            }
+            Err(e) => panic!("accept {what}: {e}"),
+        }
+    }
+}
+
+fn start(elf: &Path, qemu: &Path) -> Qemu {
+    let dir = std::env::temp_dir().join(format!("cmunited-qemu-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let (radio_path, report_path) = (dir.join("radio.sock"), dir.join("report.sock"));
+    let radio_l = UnixListener::bind(&radio_path).expect("bind radio");
+    let report_l = UnixListener::bind(&report_path).expect("bind report");
+    let mut child = Command::new(qemu)
+        .args(["-machine", "mps2-an386", "-cpu", "cortex-m4", "-display", "none", "-monitor", "none"])
+        .arg("-chardev")
+        .arg(format!("socket,id=radio,path={}", radio_path.display()))
+        .arg("-chardev")
+        .arg(format!("socket,id=report,path={}", report_path.display()))
+        .args(["-serial", "chardev:radio", "-serial", "chardev:report", "-kernel"])
+        .arg(elf)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("spawn qemu");
+    let radio = accept(&radio_l, &mut child, "UART0");
+    let report = accept(&report_l, &mut child, "UART1");
+    let (tx, changes) = mpsc::channel();
+    thread::spawn(move || {
+        for line in BufReader::new(report).lines() {
+            let Ok(line) = line else { break };
+            let mut it = line.split_whitespace();
+            let (Some(t), Some(name), Some(v)) = (it.next(), it.next(), it.next()) else { continue };
+            let (Ok(t_us), Ok(value)) = (t.parse(), v.parse()) else { continue };
+            if tx.send(Change { t_us, name: name.to_string(), value }).is_err() {
+                break;
+            }
+        }
+    });
+    Qemu { child, radio, changes, _dir: TempDir(dir) }
+}
+
+/// Firmware time is a wrapping u32 of µs; the test runs far shorter than a wrap.
+fn frame(team: u8, seq: u16, robots: &[RobotCommand]) -> Vec<u8> {
+    let mut f = CommandFrame { team, seq, ..Default::default() };
+    for r in robots {
+        f.robots.push(*r).expect("fits");
+    }
+    let mut out = [0; downlink::MAX_WIRE_LEN];
+    f.to_wire(&mut out).expect("encodes").to_vec()
+}
+
+fn drive(robot_id: u8, l: i16, r: i16) -> RobotCommand {
+    RobotCommand { robot_id, v_left_mm_s: l, v_right_mm_s: r, kick_power: 0, flags: CommandFlags::empty() }
+}
+
+/// Every change that arrives within `wait`.
+fn drain(q: &Qemu, wait: Duration) -> Vec<Change> {
+    let deadline = Instant::now() + wait;
+    let mut out = Vec::new();
+    while let Some(left) = deadline.checked_duration_since(Instant::now()) {
+        match q.changes.recv_timeout(left) {
+            Ok(c) => out.push(c),
+            Err(_) => break,
+        }
+    }
+    out
+}
+
+fn apply(state: &mut HashMap<String, u32>, changes: &[Change]) {
+    for c in changes {
+        state.insert(c.name.clone(), c.value);
+    }
+}
+
+#[test]
+fn firmware_image_in_qemu_drives_kicks_fails_safe_and_ignores_bad_frames() {
+    let (elf, qemu) = match prerequisites() {
+        Ok(p) => p,
+        Err(why) => {
+            if std::env::var_os("REQUIRE_QEMU").is_some_and(|v| v == "1") {
+                panic!("REQUIRE_QEMU=1 but the QEMU test cannot run: {why}");
+            }
+            eprintln!("SKIPPED firmware_image_in_qemu: {why}");
+            println!("SKIPPED firmware_image_in_qemu: {why}");
+            return;
+        }
+    };
+    let mut q = start(&elf, &qemu);
+    eprintln!("firmware image: {}", elf.display());
+    let mut state = HashMap::new();
+
+    // Power-up: the boot line, then everything idle (braked, kicker low).
+    let boot = drain(&q, Duration::from_millis(300));
+    assert!(boot.iter().any(|c| c.name == "boot" && c.value == u32::from(ROBOT)), "{boot:?}");
+    apply(&mut state, &boot);
+    for (k, v) in [("L.pwm", 0), ("L.a", 1), ("L.b", 1), ("R.pwm", 0), ("R.a", 1), ("R.b", 1), ("K", 0)] {
+        assert_eq!(state.get(k), Some(&v), "idle {k} at power-up: {boot:?}");
+    }
+
+    // Phase 1: drive left forward, right backward; kick once; ask for telemetry once.
+    let first = RobotCommand {
+        kick_power: 255,
+        flags: CommandFlags::KICK.union(CommandFlags::TELEMETRY),
+        ..drive(ROBOT, 1000, -500)
+    };
+    let mut seq = 0u16;
+    let mut phase1 = Vec::new();
+    for i in 0..30 {
+        let rec = if i == 0 { first } else { drive(ROBOT, 1000, -500) };
+        q.radio.write_all(&frame(TEAM, seq, &[drive(4, 9, 9), rec])).expect("send");
+        seq += 1;
+        phase1.extend(drain(&q, Duration::from_millis(10)));
+    }
+    phase1.extend(drain(&q, Duration::from_millis(20)));
+    let last_rx = phase1.iter().rev().find(|c| c.name == "rx").cloned().expect("frames taken");
+    // What the outputs were at the last frame, before the failsafe could act.
+    let before_stop: Vec<Change> = phase1.iter().filter(|c| c.t_us <= last_rx.t_us).cloned().collect();
+    apply(&mut state, &before_stop);
+    let d = DriveConfig::default();
+    assert_eq!(state["L.pwm"], d.duty_for(1000) as u32, "left duty");
+    assert_eq!((state["L.a"], state["L.b"]), (1, 0), "left forward");
+    assert_eq!(state["R.pwm"], d.duty_for(500) as u32, "right duty");
+    assert_eq!((state["R.a"], state["R.b"]), (0, 1), "right reverse");
+    // The duty rose in slew-limited steps (at most `slew_per_ms` per ms), never in one jump.
+    let left: Vec<(u64, u32)> =
+        before_stop.iter().filter(|c| c.name == "L.pwm").map(|c| (c.t_us, c.value)).collect();
+    assert!(left.len() >= 10, "slew steps: {left:?}");
+    // Report lines are stamped when written, up to one control tick after the tick that
+    // changed the duty, so each step is allowed one tick of stamp jitter; the whole ramp must
+    // take at least full duty / slew rate.
+    let rate = u64::from(d.slew_per_ms);
+    for w in left.windows(2) {
+        let allowed = rate * (w[1].0 - w[0].0 + 1000) / 1000;
+        assert!(u64::from(w[1].1.abs_diff(w[0].1)) <= allowed, "slew limit broken: {w:?} in {left:?}");
+    }
+    let (t0, t1) = (left[0].0, left[left.len() - 1].0);
+    let min_ramp_us = u64::from(left[left.len() - 1].1 - left[0].1) * 1000 / rate;
+    assert!(t1 - t0 + 1000 >= min_ramp_us, "ramp of {} µs is faster than the slew limit", t1 - t0);
+    // One kick pulse of 10 ms (full power), to within the 1 ms control tick.
+    let kicks: Vec<&Change> = phase1.iter().filter(|c| c.name == "K").collect();
+    assert_eq!(kicks.iter().map(|c| c.value).collect::<Vec<_>>(), vec![1, 0], "one pulse: {kicks:?}");
+    let pulse = kicks[1].t_us - kicks[0].t_us;
+    assert!((9_000..=11_000).contains(&pulse), "pulse {pulse} µs");
+
+    // Telemetry came back on UART0 for the one request.
+    q.radio.set_read_timeout(Some(Duration::from_millis(500))).expect("timeout");
+    let mut dec = FrameDecoder::<64>::new();
+    let mut telemetry = Vec::new();
+    let mut buf = [0u8; 256];
+    while telemetry.is_empty() {
+        let n = q.radio.read(&mut buf).expect("telemetry bytes within 500 ms");
+        assert!(n > 0, "UART0 closed");
+        dec.feed(&buf[..n], |r| telemetry.push(Telemetry::from_framed(r, TEAM)));
+    }
+    let t = telemetry[0].expect("valid telemetry");
+    assert_eq!((t.robot_id, t.team, t.frames_accepted, t.battery_mv), (ROBOT, TEAM, 1, 7400));
+
+    // Phase 2: silence. The failsafe brakes both motors 100 ms after the last frame taken.
+    let stop = drain(&q, Duration::from_millis(250));
+    let after: Vec<Change> =
+        phase1.iter().filter(|c| c.t_us > last_rx.t_us).chain(stop.iter()).cloned().collect();
+    let brake = after.iter().find(|c| c.name == "L.pwm" && c.value == 0).expect("failsafe braked");
+    let waited = brake.t_us - last_rx.t_us;
+    assert!((100_000..=102_000).contains(&waited), "failsafe after {waited} µs");
+    apply(&mut state, &after);
+    for (k, v) in [("L.pwm", 0), ("L.a", 1), ("L.b", 1), ("R.pwm", 0), ("R.a", 1), ("R.b", 1), ("K", 0)] {
+        assert_eq!(state.get(k), Some(&v), "braked {k}");
+    }
+
+    // Phase 3: garbage, frames for another robot, for another team, stale and corrupted frames:
+    // nothing changes and nothing is taken.
+    let mut corrupted = frame(TEAM, seq + 100, &[drive(ROBOT, 1500, 1500)]);
+    corrupted[5] ^= 0x04;
+    let bad: Vec<Vec<u8>> = vec![
+        vec![0x13, 0x37, 0xFF, 0x00, 0x00, 0x42],
+        (0..=255u8).collect(),
+        vec![0],
+        frame(TEAM, seq + 1, &[drive(2, 1500, 1500)]),
+        frame(TEAM + 5, seq + 2, &[drive(ROBOT, 1500, 1500)]),
+        corrupted,
+        frame(TEAM, seq + 3, &[drive(ROBOT, 1500, 1500)])[..10].to_vec(),
+        vec![0],
+    ];
+    for _ in 0..5 {
+        for b in &bad {
+            q.radio.write_all(b).expect("send");
+        }
+        thread::sleep(Duration::from_millis(20));
+    }
+    let noise = drain(&q, Duration::from_millis(200));
+    assert!(noise.is_empty(), "bad frames changed something: {noise:?}");
+}
