@@ -10,16 +10,21 @@ use cortex_m_semihosting::debug;
 use firmware::{RobotConfig, RobotCore};
 use proto::{CommandFlags, CommandFrame, RobotCommand, downlink};
 
-#[unsafe(no_mangle)]
-#[inline(never)]
-extern "C" fn bench_start() {
-    cortex_m::asm::nop();
-}
-
-#[unsafe(no_mangle)]
-#[inline(never)]
-extern "C" fn bench_end() {
-    cortex_m::asm::nop();
+/// Marks an instruction with a global symbol that the budget script looks up. Inline
+/// assembly, so that neither inlining nor link-time optimisation can move or merge it.
+macro_rules! mark {
+    ($name:literal) => {
+        // SAFETY: a `nop` under a label; it touches no register or memory (but is a compiler
+        // barrier, so that no work moves across it). Each label is
+        // defined once: each marker is used once.
+        #[allow(named_asm_labels)]
+        unsafe {
+            core::arch::asm!(
+                concat!(".global ", $name, "\n.thumb_func\n", $name, ":\nnop"),
+                options(nostack, preserves_flags)
+            );
+        }
+    };
 }
 
 #[entry]
@@ -40,12 +45,12 @@ fn main() -> ! {
     let bytes = frame.to_wire(&mut wire).unwrap_or(&[]);
     let mut core = RobotCore::new(RobotConfig::new(4, 0));
     core.tick(0);
-    bench_start();
+    mark!("bench_start");
     for &b in core::hint::black_box(bytes) {
         core.on_byte(b, 1000);
     }
     let out = core.tick(2000);
-    bench_end();
+    mark!("bench_end");
     let ok = out.kick && out.left.duty != 0;
     debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
     loop {}
