@@ -121,3 +121,64 @@ fn robot_drives_kicks_and_fails_safe_on_the_pins() {
     }
     kicker.done();
 }
+
+/// Slew steps and the recharge lockout as the hardware sees them: a slow slew writes the duty
+/// in steps of `slew_per_ms` per millisecond; a second kick inside the 2 s lockout writes
+/// nothing to the kicker pin, and one after it fires.
+#[test]
+fn slew_steps_and_kick_lockout_on_the_pins() {
+    let cfg = RobotConfig {
+        drive: DriveConfig { slew_per_ms: 1000, min_duty: 0, top_speed_mm_s: 2000, ..DriveConfig::default() },
+        ..RobotConfig::new(0, 3)
+    };
+    // Left: idle, then 1000, 2000, 3000 per ms towards 5000 (1000 mm/s of 2000 at no min duty),
+    // reached at 5 ms and held.
+    let mut ld = set(0);
+    for d in [1000, 2000, 3000, 4000, 5000] {
+        ld.extend(set(d));
+    }
+    let la = Pin::new(&[P::set(State::High), P::set(State::High)]);
+    let lb = Pin::new(&[P::set(State::High), P::set(State::Low)]);
+    // Right stays braked.
+    let (rd, ra, rb) = (set(0), vec![P::set(State::High)], vec![P::set(State::High)]);
+    let left: M = Motor::new(Pwm::new(&ld), la, lb);
+    let right: M = Motor::new(Pwm::new(&rd), Pin::new(&ra), Pin::new(&rb));
+    // Low at power-up, one 10 ms pulse at t = 0, nothing for the refused kick, a pulse at 2 s.
+    let k = [State::Low, State::High, State::Low, State::High, State::Low].map(P::set);
+    let mut robot = Robot::new(RobotCore::new(cfg), left, right, Pin::new(&k));
+    let clock = TestClock::default();
+    robot.poll(&clock).expect("idle");
+    let mut cmd = kick(0, 255);
+    cmd.v_left_mm_s = 1000;
+    let send = |robot: &mut Robot<M, M, Pin>, seq: u16, c| {
+        for b in wire(3, seq, &[c]) {
+            robot.on_byte(b, &clock);
+        }
+    };
+    send(&mut robot, 1, cmd);
+    for ms in 1..=7 {
+        clock.set(ms * 1000);
+        robot.poll(&clock).expect("ramp");
+    }
+    clock.set(10_000);
+    robot.poll(&clock).expect("pulse over");
+    // Keep the link alive with kick requests every 50 ms through the lockout: all refused.
+    for i in 1..40u32 {
+        clock.set(i * 50_000);
+        send(&mut robot, 1 + i as u16, cmd);
+        robot.poll(&clock).expect("locked out");
+    }
+    clock.set(2_000_000);
+    send(&mut robot, 100, cmd);
+    robot.poll(&clock).expect("fires again");
+    clock.set(2_010_000);
+    robot.poll(&clock).expect("second pulse over");
+    let (_, left, right, mut kicker) = robot.release();
+    for m in [left, right] {
+        let (mut pwm, mut a, mut b) = m.release();
+        pwm.done();
+        a.done();
+        b.done();
+    }
+    kicker.done();
+}
