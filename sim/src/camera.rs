@@ -21,6 +21,9 @@ pub struct CameraConfig {
     pub heading_sigma_rad: f32,
     /// Chance that one object is missed in one frame.
     pub miss_probability: f64,
+    /// Height of the camera above the field centre, m: robots between it and the ball hide
+    /// the ball.
+    pub height_m: f32,
 }
 
 impl Default for CameraConfig {
@@ -31,6 +34,7 @@ impl Default for CameraConfig {
             position_sigma_m: 0.002,
             heading_sigma_rad: 0.015,
             miss_probability: 0.01,
+            height_m: 3.0,
         }
     }
 }

@@ -23,6 +23,10 @@ pub struct RobotParams {
     pub stiction_duty: f32,
     /// Tyre-carpet friction coefficient: bounds the traction and the lateral grip.
     pub friction: f32,
+    /// Height of the robot's top (its markers), m.
+    pub height: f32,
+    /// Ball speed a full-power kick (the firmware's longest pulse) gives, m/s.
+    pub kick_speed: f32,
 }
 
 impl Default for RobotParams {
@@ -35,6 +39,8 @@ impl Default for RobotParams {
             no_load_speed: 2.0,
             stiction_duty: 0.08,
             friction: 0.8,
+            height: 0.15,
+            kick_speed: 3.5,
         }
     }
 }
@@ -83,4 +89,23 @@ pub fn apply_drive(body: &mut RigidBody, params: &RobotParams, motors: (MotorOut
     let v_lat = body.linvel().dot(left);
     let f_lat = (-m * v_lat / dt).clamp(-params.friction * m * G, params.friction * m * G);
     body.add_force(left * f_lat, true);
+}
+
+/// The ball's position in a robot's body frame (x forward, y left), m.
+pub fn to_body(robot_xy: Vector, heading: f32, p: Vector) -> Vector {
+    let (s, c) = heading.sin_cos();
+    let d = p - robot_xy;
+    Vector::new(c * d.x + s * d.y, -s * d.x + c * d.y)
+}
+
+/// Whether a ball of `ball_radius` at body-frame position `local` sits against the kicker
+/// plate on the robot's flat front face (within 1 cm, inside the middle 80 % of the face).
+pub fn ball_on_kicker(params: &RobotParams, local: Vector, ball_radius: f32) -> bool {
+    let hs = params.half_size;
+    local.x >= hs && local.x <= hs + ball_radius + 0.01 && local.y.abs() <= 0.8 * hs
+}
+
+/// Whether body-frame point `local` lies on the robot's square footprint.
+pub fn covers(params: &RobotParams, local: Vector) -> bool {
+    local.x.abs() <= params.half_size && local.y.abs() <= params.half_size
 }

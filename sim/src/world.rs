@@ -1,14 +1,20 @@
 //! The simulated field: rapier2d stepping, the robots' firmware, the camera and the radio.
 
-use firmware::{RobotConfig, RobotCore, drive::DriveConfig, kicker::KickerConfig};
+use firmware::{
+    RobotConfig, RobotCore,
+    drive::{DriveConfig, MotorOutput},
+    kicker::KickerConfig,
+};
 use proto::msg::{BallDetection, DetectionFrame, RobotDetection, TeamColor};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use rapier2d::prelude::*;
 
 use crate::{
-    BallParams, CameraConfig, Field, RadioConfig, RobotParams, camera::Camera, radio::RadioChannel,
-    robot::apply_drive,
+    BallParams, CameraConfig, Field, RadioConfig, RobotParams,
+    camera::Camera,
+    radio::RadioChannel,
+    robot::{apply_drive, ball_on_kicker, covers, to_body},
 };
 
 /// Everything that configures a simulated field.
@@ -24,8 +30,11 @@ pub struct SimConfig {
     pub camera: CameraConfig,
     /// The radio model.
     pub radio: RadioConfig,
-    /// Physics steps per second; the robots' firmware runs once per step.
+    /// Physics steps per second. At 240 Hz a 4 m/s ball moves 17 mm a step, less than its
+    /// radius; the ball also has CCD on.
     pub physics_hz: f64,
+    /// Control ticks per second of every robot's firmware (its own rate, as on the MCU).
+    pub firmware_hz: f64,
     /// The firmware's failsafe timeout, µs.
     pub failsafe_timeout_us: u32,
     /// The firmware's drive configuration (every robot's).
@@ -45,6 +54,7 @@ impl Default for SimConfig {
             camera: CameraConfig::default(),
             radio: RadioConfig::default(),
             physics_hz: 240.0,
+            firmware_hz: 1000.0,
             failsafe_timeout_us: firmware::failsafe::DEFAULT_TIMEOUT_US,
             drive: DriveConfig::default(),
             kicker: KickerConfig::default(),
@@ -92,6 +102,13 @@ pub struct BallState {
     pub vy: f32,
 }
 
+impl BallState {
+    /// Speed, m/s.
+    pub fn speed(&self) -> f32 {
+        self.vx.hypot(self.vy)
+    }
+}
+
 /// A robot's true state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotState {
@@ -113,12 +130,39 @@ pub struct RobotState {
     pub omega: f32,
 }
 
+/// Something that happened on the field during a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SimEvent {
+    /// A robot came into contact with the ball.
+    Touch {
+        /// Its team.
+        team: TeamColor,
+        /// Its id.
+        id: u8,
+        /// Sim time, s.
+        t: f64,
+    },
+    /// A robot's kicker fired (the pulse's rising edge).
+    Kick {
+        /// Its team.
+        team: TeamColor,
+        /// Its id.
+        id: u8,
+        /// Sim time, s.
+        t: f64,
+    },
+}
+
 #[derive(Debug)]
 struct SimRobot {
     team: TeamColor,
     id: u8,
     body: RigidBodyHandle,
+    collider: ColliderHandle,
     core: RobotCore,
+    motors: (MotorOutput, MotorOutput),
+    kicking: bool,
+    touching: bool,
 }
 
 /// A simulated field.
@@ -126,11 +170,14 @@ pub struct Sim {
     config: SimConfig,
     world: PhysicsWorld,
     ball: RigidBodyHandle,
+    ball_collider: ColliderHandle,
     robots: Vec<SimRobot>,
     camera: Camera,
     radio: [RadioChannel; 2],
     rng: Pcg64,
     steps: u64,
+    firmware_ticks: u64,
+    events: Vec<SimEvent>,
 }
 
 impl core::fmt::Debug for Sim {
@@ -150,12 +197,12 @@ impl Sim {
         world.integration_parameters.dt = (1.0 / config.physics_hz) as f32;
         for (x, y, hx, hy) in config.field.wall_boxes() {
             world.insert_collider(
-                ColliderBuilder::cuboid(hx, hy).translation(Vector::new(x, y)).friction(0.2),
+                ColliderBuilder::cuboid(hx, hy).translation(Vector::new(x, y)).friction(0.2).restitution(0.6),
                 None,
             );
         }
         let b = &config.ball;
-        let (ball, _) = world.insert(
+        let (ball, ball_collider) = world.insert(
             RigidBodyBuilder::dynamic()
                 .translation(Vector::new(setup.ball_xy.0, setup.ball_xy.1))
                 .linvel(Vector::new(setup.ball_velocity.0, setup.ball_velocity.1))
@@ -168,7 +215,7 @@ impl Sim {
             .robots
             .iter()
             .map(|s| {
-                let (body, _) = world.insert(
+                let (body, collider) = world.insert(
                     RigidBodyBuilder::dynamic()
                         .translation(Vector::new(s.x, s.y))
                         .rotation(s.heading)
@@ -185,7 +232,17 @@ impl Sim {
                     drive: config.drive,
                     kicker: config.kicker,
                 });
-                SimRobot { team: s.team, id: s.id, body, core }
+                let idle = (MotorOutput::BRAKE, MotorOutput::BRAKE);
+                SimRobot {
+                    team: s.team,
+                    id: s.id,
+                    body,
+                    collider,
+                    core,
+                    motors: idle,
+                    kicking: false,
+                    touching: false,
+                }
             })
             .collect();
         Self {
@@ -194,9 +251,12 @@ impl Sim {
             config,
             world,
             ball,
+            ball_collider,
             robots,
             radio: Default::default(),
             steps: 0,
+            firmware_ticks: 0,
+            events: Vec::new(),
         }
     }
 
@@ -213,14 +273,18 @@ impl Sim {
     /// Sends proto bytes on `team`'s radio channel now.
     pub fn send_radio(&mut self, team: TeamColor, bytes: &[u8]) {
         let now = self.time();
-        self.radio[team as usize].send(bytes, now, &self.config.radio);
+        self.radio[team as usize].send(bytes, now, &self.config.radio, &mut self.rng);
+    }
+
+    /// The events since the last call.
+    pub fn take_events(&mut self) -> Vec<SimEvent> {
+        core::mem::take(&mut self.events)
     }
 
     /// Advances one physics step. Returns the camera frame that reaches the host during it.
     pub fn step(&mut self) -> Option<DetectionFrame> {
         let now = self.time();
-        // The firmware's free-running microsecond clock (wraps like the MCU's).
-        let now_us = (self.steps as f64 * 1e6 / self.config.physics_hz) as u64 as u32;
+        let now_us = (now * 1e6) as u64 as u32;
         for (team, channel) in [TeamColor::Yellow, TeamColor::Blue].into_iter().zip(&mut self.radio) {
             let robots = &mut self.robots;
             channel.deliver_due(now, |bytes| {
@@ -230,21 +294,79 @@ impl Sim {
             });
         }
         let dt = self.world.integration_parameters.dt;
-        for r in &mut self.robots {
-            let out = r.core.tick(now_us);
+        let kick_high_s = self.run_firmware(now + f64::from(dt));
+        let ball_p = self.world.bodies[self.ball].translation();
+        let mut kick_dv = Vector::ZERO;
+        for (r, high_s) in self.robots.iter_mut().zip(kick_high_s) {
             let body = &mut self.world.bodies[r.body];
             body.reset_forces(false);
-            apply_drive(body, &self.config.robot, (out.left, out.right), dt);
+            apply_drive(body, &self.config.robot, r.motors, dt);
+            if high_s > 0.0 {
+                let (p, heading) = (body.translation(), body.rotation().angle());
+                let local = to_body(p, heading, ball_p);
+                if ball_on_kicker(&self.config.robot, local, self.config.ball.radius) {
+                    // The solenoid pushes while energised: a full pulse gives `kick_speed`.
+                    let full_s = f64::from(self.config.kicker.max_pulse_us.max(1)) * 1e-6;
+                    let dv = self.config.robot.kick_speed * (high_s / full_s) as f32;
+                    kick_dv += Vector::new(heading.cos(), heading.sin()) * dv;
+                }
+            }
+        }
+        if kick_dv != Vector::ZERO {
+            let ball = &mut self.world.bodies[self.ball];
+            let v = ball.linvel() + kick_dv;
+            ball.set_linvel(v, true);
         }
         self.apply_rolling_friction(dt);
         self.world.step();
         self.steps += 1;
         let now = self.time();
+        self.detect_touches(now);
         if self.camera.exposes_at(now) {
             let truth = self.truth_frame();
             self.camera.expose(truth, now, &mut self.rng);
         }
         self.camera.deliver_due(now)
+    }
+
+    /// Runs every robot's firmware at its own rate up to `until_s`; keeps the last motor
+    /// outputs and returns, per robot, how long its kicker pin was high, s.
+    fn run_firmware(&mut self, until_s: f64) -> Vec<f64> {
+        let period = 1.0 / self.config.firmware_hz;
+        let mut high = vec![0.0; self.robots.len()];
+        loop {
+            let t = self.firmware_ticks as f64 * period;
+            if t >= until_s - 1e-12 {
+                break;
+            }
+            let t_us = (t * 1e6) as u64 as u32;
+            for (r, h) in self.robots.iter_mut().zip(&mut high) {
+                let out = r.core.tick(t_us);
+                r.motors = (out.left, out.right);
+                if out.kick {
+                    *h += period;
+                    if !r.kicking {
+                        self.events.push(SimEvent::Kick { team: r.team, id: r.id, t });
+                    }
+                }
+                r.kicking = out.kick;
+            }
+            self.firmware_ticks += 1;
+        }
+        high
+    }
+
+    fn detect_touches(&mut self, now: f64) {
+        for r in &mut self.robots {
+            let touching = self
+                .world
+                .contact_pair(self.ball_collider, r.collider)
+                .is_some_and(|p| p.has_any_active_contact());
+            if touching && !r.touching {
+                self.events.push(SimEvent::Touch { team: r.team, id: r.id, t: now });
+            }
+            r.touching = touching;
+        }
     }
 
     /// Runs until `t_s` (or for no step when already past it), discarding camera frames.
@@ -265,6 +387,24 @@ impl Sim {
         } else {
             body.add_force(-v / speed * (b.mass * b.rolling_deceleration), false);
         }
+    }
+
+    /// Puts the ball at `(x, y)` with velocity `(vx, vy)`.
+    pub fn place_ball(&mut self, x: f32, y: f32, vx: f32, vy: f32) {
+        let body = &mut self.world.bodies[self.ball];
+        body.set_translation(Vector::new(x, y), true);
+        body.set_linvel(Vector::new(vx, vy), true);
+        body.set_angvel(0.0, true);
+    }
+
+    /// Puts a robot at a pose, at rest. Returns `false` if there is no such robot.
+    pub fn place_robot(&mut self, team: TeamColor, id: u8, x: f32, y: f32, heading: f32) -> bool {
+        let Some(r) = self.robots.iter().find(|r| r.team == team && r.id == id) else { return false };
+        let body = &mut self.world.bodies[r.body];
+        body.set_position(Pose::new(Vector::new(x, y), heading), true);
+        body.set_linvel(Vector::ZERO, true);
+        body.set_angvel(0.0, true);
+        true
     }
 
     /// The ball's true state.
@@ -297,15 +437,34 @@ impl Sim {
         self.robots().find(|r| r.team == team && r.id == id)
     }
 
-    /// The firmware core of one robot (its link counters, its wheel set-points).
+    /// The firmware core of one robot (its link counters, its command).
     pub fn robot_core(&self, team: TeamColor, id: u8) -> Option<&RobotCore> {
         self.robots.iter().find(|r| r.team == team && r.id == id).map(|r| &r.core)
     }
 
+    /// Whether a robot hides the ball from the camera: the line of sight from the camera (above
+    /// the field centre) to the ball crosses the robot's top.
+    fn ball_hidden(&self) -> bool {
+        let h_cam = self.config.camera.height_m;
+        let b = self.world.bodies[self.ball].translation();
+        let (r_ball, h_robot) = (self.config.ball.radius, self.config.robot.height);
+        if h_cam <= h_robot {
+            return false;
+        }
+        // Where the sight line is at the height of the robots' tops.
+        let p = b * ((h_cam - h_robot) / (h_cam - r_ball));
+        self.robots.iter().any(|r| {
+            let body = &self.world.bodies[r.body];
+            covers(&self.config.robot, to_body(body.translation(), body.rotation().angle(), p))
+        })
+    }
+
     fn truth_frame(&self) -> DetectionFrame {
         let mut f = DetectionFrame::empty(0, self.time());
-        let b = self.ball();
-        f.set_ball(BallDetection { x_m: b.x, y_m: b.y, confidence: 1.0 });
+        if !self.ball_hidden() {
+            let b = self.ball();
+            f.set_ball(BallDetection { x_m: b.x, y_m: b.y, confidence: 1.0 });
+        }
         for r in self.robots() {
             f.push_robot(RobotDetection {
                 x_m: r.x,
