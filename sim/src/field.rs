@@ -125,8 +125,8 @@ mod tests {
     #[test]
     fn impossible_geometry_is_named() {
         let f = Field { goal_width: 2.0, ..Field::ROBOCUP99 };
-        assert!(f.validate().unwrap_err().contains("goal_width"));
+        assert!(f.validate().expect_err("invalid").contains("goal_width"));
         let f = Field { length: -1.0, ..Field::ROBOCUP99 };
-        assert!(f.validate().unwrap_err().contains("field.length"));
+        assert!(f.validate().expect_err("invalid").contains("field.length"));
     }
 }
