@@ -9,15 +9,21 @@ pub mod ball;
 pub mod camera;
 pub mod field;
 pub mod radio;
+pub mod referee;
 pub mod robot;
+pub mod scenario;
+pub mod teams;
 pub mod world;
 
 pub use ball::BallParams;
 pub use camera::CameraConfig;
 pub use field::Field;
 pub use radio::RadioConfig;
+pub use referee::{GameEvent, Referee, RefereeConfig};
 pub use robot::RobotParams;
-pub use world::{BallState, RobotSetup, RobotState, Setup, Sim, SimConfig};
+pub use scenario::{Scenario, ScenarioError, TaskSpec};
+pub use teams::{Opponent, OpponentTeam};
+pub use world::{BallState, RobotSetup, RobotState, Setup, Sim, SimConfig, SimEvent};
 
 /// Normalises an angle to (-π, π].
 pub fn wrap_angle(a: f32) -> f32 {

@@ -1,0 +1,335 @@
+//! Scenario files: a TOML description of one run (field, duration, seed, ball, robots and
+//! their tasks, the opponent team, and optionally match rules). Every key is checked: an
+//! unknown key, a missing or impossible value is an error that names it, and nothing runs
+//! half-configured. The format is documented in sim/README.md.
+
+use std::path::Path;
+
+use proto::{MAX_ROBOTS, msg::TeamColor};
+use serde::Deserialize;
+
+use crate::{Field, Opponent, RefereeConfig, RobotSetup, Setup, SimConfig, field::PRESETS};
+
+/// Why a scenario was refused.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ScenarioError(pub String);
+
+impl core::fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+fn err<T>(msg: impl Into<String>) -> Result<T, ScenarioError> {
+    Err(ScenarioError(msg.into()))
+}
+
+/// A task for one of our robots; the host's motion control carries it out.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum TaskSpec {
+    /// Drive to a pose: `[x m, y m, heading degrees]`.
+    Goto([f32; 3]),
+    /// Intercept the ball.
+    Intercept,
+    /// Intercept the ball and kick it towards a point: `[x m, y m]`.
+    Shoot([f32; 2]),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FieldSpec {
+    preset: Option<String>,
+    length: Option<f32>,
+    width: Option<f32>,
+    goal_width: Option<f32>,
+    goal_depth: Option<f32>,
+    wall_thickness: Option<f32>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BallSpec {
+    position: [f32; 2],
+    #[serde(default)]
+    velocity: [f32; 2],
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotSpec {
+    team: String,
+    id: u8,
+    pose: [f32; 3],
+    task: Option<TaskSpec>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MatchSpec {
+    half_duration_s: f64,
+    #[serde(default = "two")]
+    halves: u8,
+    #[serde(default = "yes")]
+    switch_sides: bool,
+}
+
+fn two() -> u8 {
+    2
+}
+fn yes() -> bool {
+    true
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    duration_s: Option<f64>,
+    #[serde(default)]
+    seed: u64,
+    opponent: Option<String>,
+    our_team: Option<String>,
+    field: Option<FieldSpec>,
+    ball: BallSpec,
+    #[serde(rename = "match")]
+    match_rules: Option<MatchSpec>,
+    #[serde(default)]
+    robots: Vec<RobotSpec>,
+}
+
+/// A checked scenario, ready to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The simulator's configuration (field and seed from the file, the rest defaults).
+    pub config: SimConfig,
+    /// Starting state.
+    pub setup: Setup,
+    /// Sim time to run, s.
+    pub duration_s: f64,
+    /// The team our host brain plays.
+    pub our_team: TeamColor,
+    /// The team the simulator plays against us.
+    pub opponent: Opponent,
+    /// Match rules, when the scenario is a match under the referee.
+    pub referee: Option<RefereeConfig>,
+    /// Tasks of our robots, by id.
+    pub tasks: Vec<(u8, TaskSpec)>,
+}
+
+fn team(name: &str, key: &str) -> Result<TeamColor, ScenarioError> {
+    match name {
+        "yellow" => Ok(TeamColor::Yellow),
+        "blue" => Ok(TeamColor::Blue),
+        other => err(format!("{key} = \"{other}\": expected \"yellow\" or \"blue\"")),
+    }
+}
+
+fn finite(key: &str, values: &[f32]) -> Result<(), ScenarioError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(v) => err(format!("{key}: {v} is not a finite number")),
+        None => Ok(()),
+    }
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file.
+    ///
+    /// # Errors
+    /// The file cannot be read, is not valid TOML, has an unknown key, or a missing or
+    /// impossible value; the message names the file and the key.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ScenarioError(format!("cannot read scenario {}: {e}", path.display())))?;
+        Self::parse(&text).map_err(|e| ScenarioError(format!("{}: {e}", path.display())))
+    }
+
+    /// Parses and checks scenario text.
+    ///
+    /// # Errors
+    /// As [`load`](Self::load).
+    pub fn parse(text: &str) -> Result<Self, ScenarioError> {
+        let file: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError(e.to_string()))?;
+        let field = build_field(file.field)?;
+        let our_team = team(file.our_team.as_deref().unwrap_or("yellow"), "our_team")?;
+        let opponent = match file.opponent.as_deref() {
+            None => Opponent::Idle,
+            Some(name) => Opponent::from_name(name).ok_or_else(|| {
+                ScenarioError(format!("opponent = \"{name}\": expected \"idle\", \"chaser\" or \"wall\""))
+            })?,
+        };
+        let referee = match file.match_rules {
+            None => None,
+            Some(m) => {
+                if !(m.half_duration_s.is_finite() && m.half_duration_s > 0.0) {
+                    return err(format!("match.half_duration_s = {}: must be positive", m.half_duration_s));
+                }
+                if m.halves == 0 {
+                    return err("match.halves = 0: must be at least 1");
+                }
+                Some(RefereeConfig {
+                    half_duration_s: m.half_duration_s,
+                    halves: m.halves,
+                    switch_sides: m.switch_sides,
+                    ..RefereeConfig::default()
+                })
+            }
+        };
+        let duration_s = match (file.duration_s, &referee) {
+            (Some(d), _) if !(d.is_finite() && d > 0.0) => {
+                return err(format!("duration_s = {d}: must be a positive number of seconds"));
+            }
+            (Some(d), _) => d,
+            (None, Some(r)) => r.half_duration_s * f64::from(r.halves),
+            (None, None) => return err("duration_s is missing (or give a [match] table)"),
+        };
+        let config = SimConfig { field, seed: file.seed, ..SimConfig::default() };
+        let hs = config.robot.half_size;
+        let (hl, hw) = (field.half_length(), field.half_width());
+
+        let b = &file.ball;
+        finite("ball.position", &b.position)?;
+        finite("ball.velocity", &b.velocity)?;
+        let r_ball = config.ball.radius;
+        if b.position[0].abs() > hl - r_ball || b.position[1].abs() > hw - r_ball {
+            return err(format!("ball.position = {:?} is outside the field", b.position));
+        }
+
+        let mut robots: Vec<RobotSetup> = Vec::new();
+        let mut tasks = Vec::new();
+        for (i, r) in file.robots.iter().enumerate() {
+            let key = format!("robots[{i}]");
+            let t = team(&r.team, &format!("{key}.team"))?;
+            finite(&format!("{key}.pose"), &r.pose)?;
+            let [x, y, heading_deg] = r.pose;
+            if x.abs() > hl - hs || y.abs() > hw - hs {
+                return err(format!("{key}.pose = {:?}: the robot is outside the field", r.pose));
+            }
+            if robots.iter().any(|o| o.team == t && o.id == r.id) {
+                return err(format!("{key}.id = {}: two robots of team {} have this id", r.id, r.team));
+            }
+            if let Some(o) = robots.iter().position(|o| (o.x - x).hypot(o.y - y) < 2.0 * hs) {
+                return err(format!("{key}.pose = {:?} overlaps robots[{o}]", r.pose));
+            }
+            if (b.position[0] - x).hypot(b.position[1] - y) < hs + r_ball {
+                return err(format!("{key}.pose = {:?} overlaps the ball", r.pose));
+            }
+            if robots.iter().filter(|o| o.team == t).count() >= MAX_ROBOTS {
+                return err(format!("{key}: more than {MAX_ROBOTS} robots in team {}", r.team));
+            }
+            if let Some(task) = r.task {
+                if t != our_team {
+                    return err(format!("{key}.task: only our team's robots ({our_team:?}) take tasks"));
+                }
+                check_task(&key, &task)?;
+                tasks.push((r.id, task));
+            }
+            robots.push(RobotSetup { team: t, id: r.id, x, y, heading: heading_deg.to_radians() });
+        }
+        let setup = Setup {
+            ball_xy: (b.position[0], b.position[1]),
+            ball_velocity: (b.velocity[0], b.velocity[1]),
+            robots,
+        };
+        Ok(Self { config, setup, duration_s, our_team, opponent, referee, tasks })
+    }
+}
+
+fn check_task(key: &str, task: &TaskSpec) -> Result<(), ScenarioError> {
+    match task {
+        TaskSpec::Goto(p) => finite(&format!("{key}.task.goto"), p),
+        TaskSpec::Shoot(p) => finite(&format!("{key}.task.shoot"), p),
+        TaskSpec::Intercept => Ok(()),
+    }
+}
+
+fn build_field(spec: Option<FieldSpec>) -> Result<Field, ScenarioError> {
+    let Some(spec) = spec else { return Ok(Field::ROBOCUP99) };
+    let mut f = match spec.preset.as_deref() {
+        None => Field::ROBOCUP99,
+        Some(name) => Field::preset(name).ok_or_else(|| {
+            let names: Vec<&str> = PRESETS.iter().map(|p| p.0).collect();
+            ScenarioError(format!("field.preset = \"{name}\": expected one of {names:?}"))
+        })?,
+    };
+    for (slot, v) in [
+        (&mut f.length, spec.length),
+        (&mut f.width, spec.width),
+        (&mut f.goal_width, spec.goal_width),
+        (&mut f.goal_depth, spec.goal_depth),
+        (&mut f.wall_thickness, spec.wall_thickness),
+    ] {
+        if let Some(v) = v {
+            *slot = v;
+        }
+    }
+    f.validate().map_err(ScenarioError)?;
+    Ok(f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+duration_s = 4.0
+seed = 3
+opponent = "chaser"
+[field]
+preset = "vss3"
+[ball]
+position = [0.1, 0.0]
+[[robots]]
+team = "yellow"
+id = 0
+pose = [-0.4, 0.0, 0.0]
+task = { goto = [0.3, 0.2, 90.0] }
+[[robots]]
+team = "blue"
+id = 0
+pose = [0.4, 0.0, 180.0]
+"#;
+
+    fn error_of(text: &str) -> String {
+        Scenario::parse(text).expect_err("must be refused").0
+    }
+
+    #[test]
+    fn a_good_scenario_parses() {
+        let s = Scenario::parse(GOOD).expect("valid");
+        assert_eq!(s.config.field, Field::VSS3);
+        assert_eq!((s.duration_s, s.config.seed, s.opponent), (4.0, 3, Opponent::Chaser));
+        assert_eq!(s.tasks, vec![(0, TaskSpec::Goto([0.3, 0.2, 90.0]))]);
+        assert!((s.setup.robots[1].heading - core::f32::consts::PI).abs() < 1e-6);
+    }
+
+    #[test]
+    fn bad_input_names_the_key_or_value() {
+        assert!(error_of(&GOOD.replace("seed = 3", "seed = 3\ncolour = 1")).contains("colour"));
+        assert!(error_of(&GOOD.replace("duration_s = 4.0", "duration_s = -1.0")).contains("duration_s"));
+        assert!(error_of(&GOOD.replace("duration_s = 4.0\n", "")).contains("duration_s"));
+        assert!(error_of(&GOOD.replace("\"vss3\"", "\"vss9\"")).contains("vss9"));
+        assert!(
+            error_of(&GOOD.replace("[-0.4, 0.0, 0.0]", "[-2.0, 0.0, 0.0]")).contains("outside the field")
+        );
+        assert!(
+            error_of(&GOOD.replace("[0.4, 0.0, 180.0]", "[-0.35, 0.05, 0.0]")).contains("overlaps robots[0]")
+        );
+        assert!(error_of(&GOOD.replace("\"chaser\"", "\"rusher\"")).contains("rusher"));
+        assert!(error_of(&GOOD.replace("team = \"blue\"", "team = \"green\"")).contains("green"));
+        assert!(error_of(&GOOD.replace("position = [0.1, 0.0]", "position = [0.1]")).contains("position"));
+        assert!(error_of(&GOOD.replace("goto = [0.3, 0.2, 90.0]", "fly = [1.0]")).contains("fly"));
+        assert!(
+            error_of(&GOOD.replace("preset = \"vss3\"", "preset = \"vss3\"\ngoal_width = 5.0"))
+                .contains("goal_width")
+        );
+        assert!(error_of(&GOOD.replace("[0.1, 0.0]", "[-0.38, 0.0]")).contains("overlaps the ball"));
+    }
+
+    #[test]
+    fn a_missing_file_is_named() {
+        let e = Scenario::load(Path::new("/no/such/scenario.toml")).expect_err("missing");
+        assert!(e.0.contains("/no/such/scenario.toml"), "{e}");
+    }
+}
