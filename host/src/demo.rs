@@ -1,7 +1,8 @@
-//! The embedded default run of `cargo run`: one robot of ours, the ball, an empty field.
+//! The embedded defaults of `cargo run`: a 5 v 5 match against the simulator's `chaser`, and
+//! the thinnest closed loop (one robot of ours, the ball, an empty field).
 
 use proto::msg::TeamColor;
-use sim::{RobotSetup, Setup};
+use sim::{RefereeConfig, RobotSetup, Setup};
 
 /// Counts as touching when the gap between the robot's body and the ball is under this, m.
 pub const TOUCH_M: f32 = 0.01;
@@ -21,4 +22,26 @@ pub fn default_setup() -> Setup {
             heading: core::f32::consts::PI,
         }],
     }
+}
+
+/// `n` robots a side, yellow (ours) and blue; the referee's kickoff puts them in place.
+pub fn match_setup(n: u8) -> Setup {
+    let robots = [TeamColor::Yellow, TeamColor::Blue]
+        .into_iter()
+        .flat_map(|team| {
+            (0..n).map(move |id| RobotSetup {
+                team,
+                id,
+                x: if team == TeamColor::Yellow { -0.3 } else { 0.3 },
+                y: -0.6 + 0.25 * f32::from(id),
+                heading: 0.0,
+            })
+        })
+        .collect();
+    Setup { ball_xy: (0.0, 0.0), ball_velocity: (0.0, 0.0), robots }
+}
+
+/// The default match: two halves of 60 s of sim time, ends changed at half time.
+pub fn match_rules() -> RefereeConfig {
+    RefereeConfig { half_duration_s: 60.0, ..RefereeConfig::default() }
 }

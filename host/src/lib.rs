@@ -11,6 +11,8 @@ pub mod demo;
 pub mod io;
 #[cfg(feature = "sim")]
 pub mod sim_run;
+#[cfg(feature = "sim")]
+pub mod summary;
 pub mod world;
 
 pub use brain::{Brain, BrainConfig, WheelCommand};

@@ -1,5 +1,7 @@
-//! `cmunited`: the CMUnited-99 host. With no arguments it plays the embedded default on the
-//! simulator.
+//! `cmunited`: the CMUnited-99 host. With no arguments it plays the embedded default: a 5 v 5
+//! match on the simulator against its `chaser` team.
+
+use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -13,9 +15,35 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Play the embedded default on the simulator: one robot drives to the ball (eq. 1), through
-    /// the camera model, the brain, proto frames, the radio model and the real firmware core.
+    /// Play a simulated match: our brain (yellow) against one of the simulator's teams.
     Play {
+        /// Seed of every random draw in the simulator.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// The opponent: idle, chaser or wall.
+        #[arg(long, default_value = "chaser")]
+        opponent: String,
+        /// Robots a side (1 to 5).
+        #[arg(long, default_value_t = 5)]
+        robots: u8,
+        /// Length of each of the two halves, s of sim time.
+        #[arg(long, default_value_t = 60.0)]
+        half_s: f64,
+    },
+    /// Run one scenario file headless and print its summary.
+    Scenario {
+        /// The scenario (TOML; see sim/README.md).
+        file: PathBuf,
+        /// Override the scenario's seed.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Print the summary as one line of JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The thinnest closed loop: one robot drives to the ball through camera, brain (eq. 1),
+    /// proto frames, radio and the real firmware core.
+    Chase {
         /// Seed of every random draw in the simulator.
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -24,56 +52,149 @@ enum Command {
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
-    match cli.command.unwrap_or(Command::Play { seed: 0 }) {
-        Command::Play { seed } => play(seed),
+    let default = Command::Play { seed: 0, opponent: "chaser".into(), robots: 5, half_s: 60.0 };
+    match cli.command.unwrap_or(default) {
+        Command::Play { seed, opponent, robots, half_s } => play::play(seed, &opponent, robots, half_s),
+        Command::Scenario { file, seed, json } => play::scenario(&file, seed, json),
+        Command::Chase { seed } => play::chase(seed),
     }
 }
 
 #[cfg(feature = "sim")]
-fn play(seed: u64) -> Result<()> {
-    use host::{BrainConfig, sim_run};
-    let setup = host::demo::default_setup();
-    let config = sim::SimConfig { seed, ..Default::default() };
-    let r = &setup.robots[0];
-    let b = setup.ball_xy;
-    println!(
-        "CMUnited-99 host, simulated field {:.2} x {:.3} m, seed {seed}",
-        config.field.length, config.field.width
-    );
-    println!(
-        "robot {} (yellow) at ({:.2}, {:.2}) heading {:.0} deg; ball at ({:.2}, {:.2})",
-        r.id,
-        r.x,
-        r.y,
-        r.heading.to_degrees(),
-        b.0,
-        b.1
-    );
-    let out = sim_run::chase_ball(
-        config,
-        &setup,
-        BrainConfig::default(),
-        r.id,
-        host::demo::TOUCH_M,
-        host::demo::TIMEOUT_S,
-    );
-    match out.reached_at_s {
-        Some(t) => println!("reached the ball at t = {t:.3} s"),
-        None => println!(
-            "did not reach the ball within {:.1} s (gap {:.3} m)",
-            host::demo::TIMEOUT_S,
-            out.final_gap_m
-        ),
+mod play {
+    use std::{path::Path, time::Instant};
+
+    use anyhow::{Context, Result, bail, ensure};
+    use host::{BrainConfig, demo, sim_run, sim_run::SimLoop, summary::Summary};
+    use sim::{Opponent, Scenario, SimConfig};
+
+    pub fn play(seed: u64, opponent: &str, robots: u8, half_s: f64) -> Result<()> {
+        let Some(kind) = Opponent::from_name(opponent) else {
+            bail!("--opponent {opponent}: expected idle, chaser or wall")
+        };
+        ensure!((1..=5).contains(&robots), "--robots {robots}: expected 1 to 5");
+        ensure!(
+            half_s.is_finite() && half_s > 0.0,
+            "--half-s {half_s}: expected a positive number of seconds"
+        );
+        let config = SimConfig { seed, ..SimConfig::default() };
+        let rules = sim::RefereeConfig { half_duration_s: half_s, ..demo::match_rules() };
+        println!(
+            "CMUnited-99 host: {robots} v {robots} on the simulated {:.2} x {:.3} m field against `{opponent}`, \
+             two halves of {half_s:.0} s, seed {seed}",
+            config.field.length, config.field.width
+        );
+        let started = Instant::now();
+        let mut lp = SimLoop::new(config, &demo::match_setup(robots), BrainConfig::default())
+            .with_opponent(kind)
+            .with_referee(rules);
+        let mut printed = 0;
+        while !lp.finished() {
+            lp.run_until(lp.sim.time() + 1.0);
+            let s = Summary::of(&lp, 0.0);
+            for e in &s.events[printed..] {
+                use host::summary::EventOut::*;
+                match e {
+                    Goal { team, t } => println!(
+                        "{t:7.2} s  goal for {team}  ({} : {} yellow : blue)",
+                        s.score_yellow(),
+                        s.score_blue()
+                    ),
+                    HalfTime { t } => println!("{t:7.2} s  half time, ends changed"),
+                    FullTime { t } => println!("{t:7.2} s  full time"),
+                    FreeBall { t } => println!("{t:7.2} s  free ball (stuck)"),
+                    _ => {}
+                }
+            }
+            printed = s.events.len();
+        }
+        let wall = started.elapsed().as_secs_f64();
+        let [y, b] = lp.score();
+        println!("final score: yellow (us) {y} : {b} blue ({opponent})");
+        println!(
+            "{:.0} s of play in {wall:.2} s of wall time ({:.0}x real time)",
+            lp.sim.time(),
+            lp.sim.time() / wall
+        );
+        Ok(())
     }
-    println!(
-        "brain ticks {}, robot firmware accepted {} frames and rejected {}",
-        out.frames, out.frames_accepted, out.frames_rejected
-    );
-    anyhow::ensure!(out.reached_at_s.is_some(), "the robot did not reach the ball");
-    Ok(())
+
+    pub fn scenario(file: &Path, seed: Option<u64>, json: bool) -> Result<()> {
+        let mut s = Scenario::load(file).map_err(anyhow::Error::msg).context("scenario refused")?;
+        if let Some(seed) = seed {
+            s.config.seed = seed;
+        }
+        let started = Instant::now();
+        let mut lp = SimLoop::from_scenario(&s, BrainConfig::default());
+        lp.run_until(s.duration_s);
+        let summary = Summary::of(&lp, started.elapsed().as_secs_f64());
+        if json {
+            println!("{}", summary.to_json());
+        } else {
+            println!(
+                "{}: {:.2} s of sim time in {:.3} s; score yellow {} : {} blue; {} events",
+                file.display(),
+                summary.sim_time_s,
+                summary.wall_time_s,
+                summary.score_yellow(),
+                summary.score_blue(),
+                summary.events.len()
+            );
+            for e in &summary.events {
+                println!("  {}", serde_json::to_string(e).unwrap_or_default());
+            }
+        }
+        Ok(())
+    }
+
+    pub fn chase(seed: u64) -> Result<()> {
+        let setup = demo::default_setup();
+        let config = SimConfig { seed, ..Default::default() };
+        let r = &setup.robots[0];
+        let b = setup.ball_xy;
+        println!(
+            "robot {} (yellow) at ({:.2}, {:.2}) heading {:.0} deg; ball at ({:.2}, {:.2})",
+            r.id,
+            r.x,
+            r.y,
+            r.heading.to_degrees(),
+            b.0,
+            b.1
+        );
+        let out =
+            sim_run::chase_ball(config, &setup, BrainConfig::default(), r.id, demo::TOUCH_M, demo::TIMEOUT_S);
+        match out.reached_at_s {
+            Some(t) => println!("reached the ball at t = {t:.3} s"),
+            None => println!(
+                "did not reach the ball within {:.1} s (gap {:.3} m)",
+                demo::TIMEOUT_S,
+                out.final_gap_m
+            ),
+        }
+        println!(
+            "brain ticks {}, robot firmware accepted {} frames and rejected {}",
+            out.frames, out.frames_accepted, out.frames_rejected
+        );
+        ensure!(out.reached_at_s.is_some(), "the robot did not reach the ball");
+        Ok(())
+    }
 }
 
 #[cfg(not(feature = "sim"))]
-fn play(_seed: u64) -> Result<()> {
-    anyhow::bail!("this build has no simulator: rebuild with the `sim` feature")
+mod play {
+    use std::path::Path;
+
+    use anyhow::{Result, bail};
+
+    const NO_SIM: &str = "this build has no simulator: rebuild with the `sim` feature";
+
+    pub fn play(_: u64, _: &str, _: u8, _: f64) -> Result<()> {
+        bail!(NO_SIM)
+    }
+    pub fn scenario(_: &Path, _: Option<u64>, _: bool) -> Result<()> {
+        bail!(NO_SIM)
+    }
+    pub fn chase(_: u64) -> Result<()> {
+        bail!(NO_SIM)
+    }
 }

@@ -1,21 +1,48 @@
 //! Closing the loop on the simulator: the sim's camera frames go into the brain, the brain's
 //! commands go through the packer into the sim's radio, and each simulated robot's firmware
-//! decodes them.
+//! decodes them. The opponent team and the referee, when there are any, play their part.
 
 use proto::msg::TeamColor;
-use sim::{Setup, Sim, SimConfig};
+use sim::{
+    GameEvent, Opponent, OpponentTeam, Referee, RefereeConfig, Scenario, Setup, Sim, SimConfig, SimEvent,
+    TaskSpec,
+};
 
-use crate::{Brain, BrainConfig, io::radio::CommandPacker};
+use crate::{Brain, BrainConfig, brain::Task, io::radio::CommandPacker, world::Vec2};
 
-/// A simulated field with our brain in the loop.
+/// What happened in a run, in the order it happened.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Event {
+    /// On the field (touches, kicks).
+    Field(SimEvent),
+    /// Called by the referee, or a goal seen in a scenario without one.
+    Game(GameEvent),
+    /// A goto task's pose was reached (within the brain's arrive tolerances).
+    Arrived {
+        /// Our robot.
+        id: u8,
+        /// Sim time, s.
+        t: f64,
+    },
+}
+
+/// A simulated field with our brain in the loop, and optionally an opponent and a referee.
 #[derive(Debug)]
 pub struct SimLoop {
     /// The simulated field.
     pub sim: Sim,
     /// Our brain.
     pub brain: Brain,
+    /// The referee, when the run is a match.
+    pub referee: Option<Referee>,
+    opponent: Option<OpponentTeam>,
     packer: CommandPacker,
     team: TeamColor,
+    goals: [u32; 2],
+    ball_in_goal: bool,
+    arrived: Vec<u8>,
+    /// Everything that happened.
+    pub events: Vec<Event>,
     /// Camera frames the brain has taken.
     pub frames: u64,
     /// Commands dropped by the packer (non-finite numbers).
@@ -23,26 +50,151 @@ pub struct SimLoop {
 }
 
 impl SimLoop {
-    /// A loop with `brain` playing `config.team` on a field set up as `setup`.
+    /// A loop with `brain` playing `config.team` on a field set up as `setup`, nobody else.
     pub fn new(sim_config: SimConfig, setup: &Setup, config: BrainConfig) -> Self {
         Self {
             sim: Sim::new(sim_config, setup),
             brain: Brain::new(config),
+            referee: None,
+            opponent: None,
             packer: CommandPacker::new(config.team as u8),
             team: config.team,
+            goals: [0, 0],
+            ball_in_goal: false,
+            arrived: Vec::new(),
+            events: Vec::new(),
             frames: 0,
             rejected_commands: 0,
         }
     }
 
-    /// One physics step; when a camera frame arrives, one brain tick and one radio frame.
+    /// Adds an opponent team, playing the other colour.
+    pub fn with_opponent(mut self, kind: Opponent) -> Self {
+        let field = self.sim.config().field;
+        self.opponent = Some(OpponentTeam::new(kind, self.team.opponent(), field));
+        self
+    }
+
+    /// Plays under a referee, from a kickoff.
+    pub fn with_referee(mut self, config: RefereeConfig) -> Self {
+        let mut r = Referee::new(config);
+        let kickoff = r.kickoff(&mut self.sim);
+        self.events.push(Event::Game(kickoff));
+        self.referee = Some(r);
+        self
+    }
+
+    /// A loop set up as a scenario says.
+    pub fn from_scenario(s: &Scenario, brain: BrainConfig) -> Self {
+        let mut lp = Self::new(s.config, &s.setup, BrainConfig { team: s.our_team, ..brain });
+        lp = lp.with_opponent(s.opponent);
+        if let Some(r) = s.referee {
+            lp = lp.with_referee(r);
+        }
+        let sign = lp.attack_sign(s.our_team);
+        for &(id, task) in &s.tasks {
+            // Scenario targets are field coordinates; the brain's frame attacks +x.
+            let task = match task {
+                TaskSpec::Goto([x, y, h]) => Task::Goto {
+                    target: Vec2::new(x, y) * sign,
+                    heading: crate::brain::wrap(
+                        h.to_radians() + if sign < 0.0 { core::f32::consts::PI } else { 0.0 },
+                    ),
+                },
+                TaskSpec::Intercept => Task::Intercept,
+                TaskSpec::Shoot([x, y]) => Task::Shoot { target: Vec2::new(x, y) * sign },
+            };
+            lp.brain.set_task(id, task);
+        }
+        lp
+    }
+
+    /// +1 when `team` attacks the goal at +x (the referee's say, or yellow +x without one).
+    pub fn attack_sign(&self, team: TeamColor) -> f32 {
+        match &self.referee {
+            Some(r) => r.attack_sign(team),
+            None if team == TeamColor::Yellow => 1.0,
+            None => -1.0,
+        }
+    }
+
+    /// Goals by team (`TeamColor as usize`).
+    pub fn score(&self) -> [u32; 2] {
+        self.referee.as_ref().map_or(self.goals, Referee::score)
+    }
+
+    /// Whether the referee has ended the match.
+    pub fn finished(&self) -> bool {
+        self.referee.as_ref().is_some_and(Referee::finished)
+    }
+
+    /// One physics step; when a camera frame arrives, one tick of each team and one radio
+    /// frame each; then the referee.
     pub fn step(&mut self) {
         if let Some(frame) = self.sim.step() {
+            self.brain.set_attack_sign(self.attack_sign(self.team));
             let commands = self.brain.tick(&frame);
             let packed = self.packer.pack(&commands);
             self.rejected_commands += packed.rejected.len() as u64;
             self.sim.send_radio(self.team, &packed.bytes);
+            if let Some(opp) = &mut self.opponent {
+                let sign = match &self.referee {
+                    Some(r) => r.attack_sign(opp.team()),
+                    None => -1.0,
+                };
+                let bytes = opp.tick(&frame, sign);
+                self.sim.send_radio(opp.team(), &bytes);
+            }
             self.frames += 1;
+        }
+        let t = self.sim.time();
+        self.events.extend(self.sim.take_events().into_iter().map(Event::Field));
+        match &mut self.referee {
+            Some(r) => self.events.extend(r.step(&mut self.sim).into_iter().map(Event::Game)),
+            None => self.watch_goals(t),
+        }
+        self.watch_arrivals(t);
+    }
+
+    /// Runs until sim time `t_s` or until the referee ends the match.
+    pub fn run_until(&mut self, t_s: f64) {
+        while self.sim.time() + 1e-9 < t_s && !self.finished() {
+            self.step();
+        }
+    }
+
+    /// Without a referee a goal is still an event (once per entry into a goal).
+    fn watch_goals(&mut self, t: f64) {
+        let b = self.sim.ball();
+        let f = self.sim.config().field;
+        let r = self.sim.config().ball.radius;
+        let inside = f.goal_side(b.x - b.x.signum() * r, b.y);
+        if let (Some(side), false) = (inside, self.ball_in_goal) {
+            let team =
+                if self.attack_sign(TeamColor::Yellow) == side { TeamColor::Yellow } else { TeamColor::Blue };
+            self.goals[team as usize] += 1;
+            self.events.push(Event::Game(GameEvent::Goal { team, t }));
+        }
+        self.ball_in_goal = inside.is_some();
+    }
+
+    fn watch_arrivals(&mut self, t: f64) {
+        let c = *self.brain.config();
+        let sign = self.attack_sign(self.team);
+        for (id, task) in self.brain.tasks().to_vec() {
+            let Task::Goto { target, heading } = task else { continue };
+            if self.arrived.contains(&id) {
+                continue;
+            }
+            let Some(r) = self.sim.robot(self.team, id) else { continue };
+            let p = Vec2::new(r.x, r.y) * sign;
+            let h = crate::brain::wrap(r.heading + if sign < 0.0 { core::f32::consts::PI } else { 0.0 });
+            if (p - target).length() <= c.arrive_distance_m
+                && crate::brain::wrap(h - heading).abs() <= c.arrive_heading_rad
+            {
+                self.arrived.push(id);
+                self.events.push(Event::Arrived { id, t });
+            }
         }
     }
 }

@@ -37,11 +37,15 @@ pub struct WorldModel {
 }
 
 impl WorldModel {
-    /// Takes a camera frame for team `us`. Detections with non-finite numbers are dropped.
-    pub fn update(&mut self, frame: &DetectionFrame, us: TeamColor) {
+    /// Takes a camera frame for team `us`, attacking the field's +x goal when `attack_sign`
+    /// is +1 and its -x goal when -1; the model is kept in the frame where we attack +x.
+    /// Detections with non-finite numbers are dropped.
+    pub fn update(&mut self, frame: &DetectionFrame, us: TeamColor, attack_sign: f32) {
+        let s = if attack_sign < 0.0 { -1.0 } else { 1.0 };
+        let turn = if s < 0.0 { core::f32::consts::PI } else { 0.0 };
         self.now_s = frame.t_capture_s;
         if let Some(b) = frame.ball() {
-            let p = Vec2::new(b.x_m, b.y_m);
+            let p = Vec2::new(b.x_m, b.y_m) * s;
             if p.is_finite() {
                 self.ball = Some(p);
                 self.ball_seen_at_s = frame.t_capture_s;
@@ -49,7 +53,7 @@ impl WorldModel {
         }
         self.theirs.clear();
         for r in frame.robots() {
-            let p = Vec2::new(r.x_m, r.y_m);
+            let p = Vec2::new(r.x_m, r.y_m) * s;
             if !p.is_finite() {
                 continue;
             }
@@ -59,7 +63,7 @@ impl WorldModel {
                 let belief = RobotBelief {
                     id: r.id,
                     position: p,
-                    heading: r.heading_rad,
+                    heading: crate::brain::wrap(r.heading_rad + turn),
                     seen_at_s: frame.t_capture_s,
                 };
                 match self.ours.iter_mut().find(|o| o.id == r.id) {

@@ -1,0 +1,152 @@
+//! The summary of a simulated run, as printed by `cmunited scenario … --json` (format in
+//! sim/README.md).
+
+use proto::msg::TeamColor;
+use serde::Serialize;
+use sim::{GameEvent, SimEvent};
+
+use crate::sim_run::{Event, SimLoop};
+
+/// A team colour as it is written: `"yellow"` or `"blue"`.
+fn color(t: TeamColor) -> &'static str {
+    match t {
+        TeamColor::Yellow => "yellow",
+        TeamColor::Blue => "blue",
+    }
+}
+
+/// One event, tagged by `type`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum EventOut {
+    /// A goal for `team`.
+    Goal { team: &'static str, t: f64 },
+    /// A robot touched the ball.
+    Touch { team: &'static str, robot: u8, t: f64 },
+    /// A robot's kicker fired.
+    Kick { team: &'static str, robot: u8, t: f64 },
+    /// A goto task arrived.
+    Arrived { robot: u8, t: f64 },
+    /// Kickoff positions.
+    Kickoff { t: f64 },
+    /// Stuck ball restarted on a free-ball spot.
+    FreeBall { t: f64 },
+    /// A robot put back out of a goal.
+    RobotOutOfGoal { team: &'static str, robot: u8, t: f64 },
+    /// Half time.
+    HalfTime { t: f64 },
+    /// Full time.
+    FullTime { t: f64 },
+}
+
+impl From<&Event> for EventOut {
+    fn from(e: &Event) -> Self {
+        match *e {
+            Event::Field(SimEvent::Touch { team, id, t }) => Self::Touch { team: color(team), robot: id, t },
+            Event::Field(SimEvent::Kick { team, id, t }) => Self::Kick { team: color(team), robot: id, t },
+            Event::Arrived { id, t } => Self::Arrived { robot: id, t },
+            Event::Game(GameEvent::Goal { team, t }) => Self::Goal { team: color(team), t },
+            Event::Game(GameEvent::Kickoff { t }) => Self::Kickoff { t },
+            Event::Game(GameEvent::FreeBall { t }) => Self::FreeBall { t },
+            Event::Game(GameEvent::RobotOutOfGoal { team, id, t }) => {
+                Self::RobotOutOfGoal { team: color(team), robot: id, t }
+            }
+            Event::Game(GameEvent::HalfTime { t }) => Self::HalfTime { t },
+            Event::Game(GameEvent::FullTime { t }) => Self::FullTime { t },
+        }
+    }
+}
+
+/// Final ball state.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct BallOut {
+    x: f32,
+    y: f32,
+    vx: f32,
+    vy: f32,
+}
+
+/// Final state of one robot.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RobotOut {
+    team: &'static str,
+    id: u8,
+    x: f32,
+    y: f32,
+    heading_deg: f32,
+    vx: f32,
+    vy: f32,
+}
+
+/// Score by team.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ScoreOut {
+    yellow: u32,
+    blue: u32,
+}
+
+/// The whole summary.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Summary {
+    /// Seed of the run.
+    pub seed: u64,
+    /// Sim time run, s.
+    pub sim_time_s: f64,
+    /// Wall time it took, s.
+    pub wall_time_s: f64,
+    /// Goals.
+    pub score: ScoreOut,
+    /// Everything that happened, in order.
+    pub events: Vec<EventOut>,
+    /// The ball at the end.
+    pub ball: BallOut,
+    /// The robots at the end.
+    pub robots: Vec<RobotOut>,
+    /// Camera frames our brain took.
+    pub frames: u64,
+}
+
+impl Summary {
+    /// The summary of `lp` after `wall_time_s` of running.
+    pub fn of(lp: &SimLoop, wall_time_s: f64) -> Self {
+        let b = lp.sim.ball();
+        let [yellow, blue] = lp.score();
+        Self {
+            seed: lp.sim.config().seed,
+            sim_time_s: lp.sim.time(),
+            wall_time_s,
+            score: ScoreOut { yellow, blue },
+            events: lp.events.iter().map(EventOut::from).collect(),
+            ball: BallOut { x: b.x, y: b.y, vx: b.vx, vy: b.vy },
+            robots: lp
+                .sim
+                .robots()
+                .map(|r| RobotOut {
+                    team: color(r.team),
+                    id: r.id,
+                    x: r.x,
+                    y: r.y,
+                    heading_deg: r.heading.to_degrees(),
+                    vx: r.vx,
+                    vy: r.vy,
+                })
+                .collect(),
+            frames: lp.frames,
+        }
+    }
+
+    /// Goals of the yellow team.
+    pub fn score_yellow(&self) -> u32 {
+        self.score.yellow
+    }
+
+    /// Goals of the blue team.
+    pub fn score_blue(&self) -> u32 {
+        self.score.blue
+    }
+
+    /// The summary as one line of JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+    }
+}
