@@ -226,7 +226,7 @@ impl Referee {
 
 fn kickoff_spot(i: usize) -> (f32, f32) {
     // Past five robots, further spots line up along the own goal area.
-    KICKOFF.get(i).copied().unwrap_or((0.8, -0.8 + 0.2 * (i - KICKOFF.len()) as f32))
+    KICKOFF.get(i).copied().unwrap_or_else(|| (0.8, -0.8 + 0.2 * (i - KICKOFF.len()) as f32))
 }
 
 fn sign(v: f32) -> f32 {

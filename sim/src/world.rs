@@ -195,6 +195,9 @@ impl Sim {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
         world.integration_parameters.dt = (1.0 / config.physics_hz) as f32;
+        // Speculative contacts further out than a 4 m/s ball moves in a step (17 mm at 240 Hz),
+        // so that impacts are resolved before they happen rather than pushed out after.
+        world.integration_parameters.normalized_prediction_distance = 0.03;
         for (x, y, hx, hy) in config.field.wall_boxes() {
             world.insert_collider(
                 ColliderBuilder::cuboid(hx, hy).translation(Vector::new(x, y)).friction(0.2).restitution(0.6),
