@@ -68,6 +68,11 @@ impl<P: SetDutyCycle, A: OutputPin, B: OutputPin> Motor<P, A, B> {
         Ok(())
     }
 
+    /// The devices (to read a simulated device's state).
+    pub fn parts(&self) -> (&P, &A, &B) {
+        (&self.pwm, &self.in_a, &self.in_b)
+    }
+
     /// Gives back the devices.
     pub fn release(self) -> (P, A, B) {
         (self.pwm, self.in_a, self.in_b)
@@ -113,6 +118,11 @@ impl<L: MotorPort, R: MotorPort, K: OutputPin> Robot<L, R, K> {
         let out = self.core.tick(clock.now_us());
         self.apply(out)?;
         Ok(out)
+    }
+
+    /// The motors and the kicker output (to read a simulated device's state).
+    pub fn devices(&self) -> (&L, &R, &K) {
+        (&self.left, &self.right, &self.kicker)
     }
 
     /// Gives back the core and the devices.

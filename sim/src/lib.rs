@@ -8,6 +8,7 @@
 pub mod ball;
 pub mod camera;
 pub mod field;
+pub mod hal;
 pub mod radio;
 pub mod referee;
 pub mod robot;

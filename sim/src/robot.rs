@@ -1,10 +1,11 @@
 //! Differential-drive robots: a rigid body pushed by forces at its two wheels, with a motor
 //! model (PWM duty to a steady wheel speed, a first-order lag towards it, saturation), a
-//! traction limit and lateral grip. Each robot runs the real firmware core, which turns radio
-//! bytes into PWM duty and H-bridge directions; the motor model takes those, never speeds.
+//! traction limit and lateral grip. Each robot runs the real firmware core on a simulated HAL
+//! ([`crate::hal`]); the motor model reads the PWM duty and H-bridge pins, never speeds.
 
-use firmware::drive::{DUTY_SCALE, Direction, MotorOutput};
 use rapier2d::prelude::{RigidBody, Vector};
+
+use crate::hal::Bridge;
 
 /// Physical parameters of one robot.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,24 +56,23 @@ fn axes(body: &RigidBody) -> (Vector, Vector) {
 }
 
 impl RobotParams {
-    /// The wheel speed a motor settles at for a PWM output, m/s: zero below the stiction duty,
-    /// linear above it up to the no-load speed; braked is zero.
-    pub fn steady_speed(&self, out: MotorOutput) -> f32 {
-        let duty = f32::from(out.duty) / f32::from(DUTY_SCALE);
+    /// The wheel speed a motor settles at, m/s: zero below the stiction duty, linear above it
+    /// up to the no-load speed; braked is zero; coasting has none (`None`: no motor force).
+    pub fn steady_speed(&self, bridge: Bridge) -> Option<f32> {
+        let duty = match bridge {
+            Bridge::Drive(d) => d,
+            Bridge::Brake => return Some(0.0),
+            Bridge::Coast => return None,
+        };
         let span = (1.0 - self.stiction_duty).max(1e-3);
-        let speed = self.no_load_speed * ((duty - self.stiction_duty) / span).clamp(0.0, 1.0);
-        match out.direction {
-            Direction::Forward => speed,
-            Direction::Reverse => -speed,
-            Direction::Brake => 0.0,
-        }
+        Some(self.no_load_speed * ((duty.abs() - self.stiction_duty) / span).clamp(0.0, 1.0) * duty.signum())
     }
 }
 
 /// Applies, for one physics step of `dt` seconds, the wheel forces that drive each wheel
 /// towards the speed its motor output settles at, and the lateral grip that keeps the robot
 /// from sliding sideways. Forces are added; the caller resets them each step.
-pub fn apply_drive(body: &mut RigidBody, params: &RobotParams, motors: (MotorOutput, MotorOutput), dt: f32) {
+pub fn apply_drive(body: &mut RigidBody, params: &RobotParams, motors: (Bridge, Bridge), dt: f32) {
     let (fwd, left) = axes(body);
     let c = body.translation();
     let m = params.mass;
@@ -81,7 +81,7 @@ pub fn apply_drive(body: &mut RigidBody, params: &RobotParams, motors: (MotorOut
     for (side, motor) in [(1.0f32, motors.0), (-1.0, motors.1)] {
         let p = c + left * (side * params.half_track);
         let speed = body.velocity_at_point(p).dot(fwd);
-        let target = params.steady_speed(motor);
+        let Some(target) = params.steady_speed(motor) else { continue };
         let f = ((m / 2.0) * (target - speed) / params.motor_time_constant).clamp(-traction, traction);
         body.add_force_at_point(fwd * f, p, true);
     }

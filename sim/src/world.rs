@@ -1,10 +1,6 @@
 //! The simulated field: rapier2d stepping, the robots' firmware, the camera and the radio.
 
-use firmware::{
-    RobotConfig, RobotCore,
-    drive::{DriveConfig, MotorOutput},
-    kicker::KickerConfig,
-};
+use firmware::{RobotConfig, RobotCore, drive::DriveConfig, kicker::KickerConfig};
 use proto::msg::{BallDetection, DetectionFrame, RobotDetection, TeamColor};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
@@ -13,6 +9,7 @@ use rapier2d::prelude::*;
 use crate::{
     BallParams, CameraConfig, Field, RadioConfig, RobotParams,
     camera::Camera,
+    hal::{self, SimRobotHw, bridge},
     radio::RadioChannel,
     robot::{apply_drive, ball_on_kicker, covers, to_body},
 };
@@ -153,14 +150,23 @@ pub enum SimEvent {
     },
 }
 
+/// The firmware's clock during one of its ticks.
+struct FixedClock(u32);
+
+impl firmware::Monotonic for FixedClock {
+    fn now_us(&self) -> u32 {
+        self.0
+    }
+}
+
 #[derive(Debug)]
 struct SimRobot {
     team: TeamColor,
     id: u8,
     body: RigidBodyHandle,
     collider: ColliderHandle,
-    core: RobotCore,
-    motors: (MotorOutput, MotorOutput),
+    /// The firmware core on its simulated HAL.
+    hw: SimRobotHw,
     kicking: bool,
     touching: bool,
 }
@@ -235,14 +241,12 @@ impl Sim {
                     drive: config.drive,
                     kicker: config.kicker,
                 });
-                let idle = (MotorOutput::BRAKE, MotorOutput::BRAKE);
                 SimRobot {
                     team: s.team,
                     id: s.id,
                     body,
                     collider,
-                    core,
-                    motors: idle,
+                    hw: hal::robot(core),
                     kicking: false,
                     touching: false,
                 }
@@ -292,7 +296,7 @@ impl Sim {
             let robots = &mut self.robots;
             channel.deliver_due(now, |bytes| {
                 for r in robots.iter_mut().filter(|r| r.team == team) {
-                    r.core.on_bytes(bytes, now_us);
+                    r.hw.core.on_bytes(bytes, now_us);
                 }
             });
         }
@@ -303,7 +307,8 @@ impl Sim {
         for (r, high_s) in self.robots.iter_mut().zip(kick_high_s) {
             let body = &mut self.world.bodies[r.body];
             body.reset_forces(false);
-            apply_drive(body, &self.config.robot, r.motors, dt);
+            let (left, right, _) = r.hw.devices();
+            apply_drive(body, &self.config.robot, (bridge(left), bridge(right)), dt);
             if high_s > 0.0 {
                 let (p, heading) = (body.translation(), body.rotation().angle());
                 let local = to_body(p, heading, ball_p);
@@ -343,16 +348,18 @@ impl Sim {
                 break;
             }
             let t_us = (t * 1e6) as u64 as u32;
+            let clock = FixedClock(t_us);
             for (r, h) in self.robots.iter_mut().zip(&mut high) {
-                let out = r.core.tick(t_us);
-                r.motors = (out.left, out.right);
-                if out.kick {
+                // The simulated devices cannot fail.
+                let _ = r.hw.poll(&clock);
+                let kick = r.hw.devices().2.is_high();
+                if kick {
                     *h += period;
                     if !r.kicking {
                         self.events.push(SimEvent::Kick { team: r.team, id: r.id, t });
                     }
                 }
-                r.kicking = out.kick;
+                r.kicking = kick;
             }
             self.firmware_ticks += 1;
         }
@@ -442,7 +449,7 @@ impl Sim {
 
     /// The firmware core of one robot (its link counters, its command).
     pub fn robot_core(&self, team: TeamColor, id: u8) -> Option<&RobotCore> {
-        self.robots.iter().find(|r| r.team == team && r.id == id).map(|r| &r.core)
+        self.robots.iter().find(|r| r.team == team && r.id == id).map(|r| &r.hw.core)
     }
 
     /// Whether a robot hides the ball from the camera: the line of sight from the camera (above

@@ -1,0 +1,40 @@
+//! How many times faster than real time a whole 5 v 5 match runs, with the host brain in the
+//! loop (camera model, brain, packer, radio model, the firmware core in all ten robots,
+//! rapier2d at 240 Hz, the `chaser` team and the referee), on one core.
+//!
+//! `cargo bench -p host --bench match_speed` (a bench binary: it prints the figure; the
+//! target is at least 200x).
+
+use std::time::Instant;
+
+use host::{BrainConfig, demo, sim_run::SimLoop};
+use sim::{Opponent, RefereeConfig, SimConfig};
+
+fn main() {
+    // `cargo test --benches` runs bench binaries with `--bench` absent: keep that quick.
+    let quick = !std::env::args().any(|a| a == "--bench");
+    let half_s = if quick { 2.0 } else { 60.0 };
+    let runs = if quick { 1 } else { 5 };
+    let mut factors = Vec::new();
+    for seed in 0..runs {
+        let rules = RefereeConfig { half_duration_s: half_s, ..demo::match_rules() };
+        let mut lp = SimLoop::new(
+            SimConfig { seed, ..SimConfig::default() },
+            &demo::match_setup(5),
+            BrainConfig::default(),
+        )
+        .with_opponent(Opponent::Chaser)
+        .with_referee(rules);
+        let started = Instant::now();
+        lp.run_until(f64::INFINITY);
+        let wall = started.elapsed().as_secs_f64();
+        let factor = lp.sim.time() / wall;
+        println!("seed {seed}: {:.0} s of match in {wall:.3} s: {factor:.0}x real time", lp.sim.time());
+        factors.push(factor);
+    }
+    factors.sort_by(f64::total_cmp);
+    let median = factors[factors.len() / 2];
+    println!(
+        "5 v 5 vs chaser, brain in the loop: median {median:.0}x real time over {runs} matches (target 200x)"
+    );
+}
