@@ -1,0 +1,63 @@
+//! The `cmunited` binary: scenarios from the command line, their JSON summary, and refusals.
+
+use std::process::Command;
+
+fn cmunited(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_cmunited")).args(args).output().expect("run cmunited")
+}
+
+fn scenario(name: &str) -> String {
+    format!("{}/../sim/scenarios/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn a_scenario_prints_its_json_summary() {
+    let out = cmunited(&["scenario", &scenario("goto.toml"), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one line of JSON");
+    assert!((v["sim_time_s"].as_f64().expect("sim time") - 6.0).abs() < 0.01);
+    assert!(v["wall_time_s"].as_f64().expect("wall time") > 0.0);
+    assert_eq!(v["score"]["yellow"], 0);
+    let events = v["events"].as_array().expect("events");
+    assert!(events.iter().any(|e| e["type"] == "arrived" && e["robot"] == 0), "{events:?}");
+    assert_eq!(v["robots"].as_array().expect("robots").len(), 1);
+    assert!(v["ball"]["x"].is_number());
+}
+
+#[test]
+fn the_seed_flag_changes_the_run() {
+    let run = |seed: &str| {
+        let out = cmunited(&["scenario", &scenario("intercept.toml"), "--json", "--seed", seed]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        (v["seed"].clone(), v["robots"][0]["x"].clone())
+    };
+    let (a, b) = (run("1"), run("2"));
+    assert_eq!(a.0, 1);
+    assert_eq!(b.0, 2);
+    assert_eq!(a, run("1"), "same seed, same run");
+    assert_ne!(a.1, b.1, "another seed, another run");
+}
+
+#[test]
+fn a_bad_scenario_is_refused_with_the_key_named() {
+    let dir = std::env::temp_dir().join(format!("cmunited-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, "duration_s = 2.0\nspeed = 3\n[ball]\nposition = [0.0, 0.0]\n").expect("write");
+    let out = cmunited(&["scenario", path.to_str().expect("utf-8"), "--json"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("speed") && err.contains("bad.toml"), "{err}");
+    assert!(out.stdout.is_empty(), "nothing ran");
+    let out = cmunited(&["scenario", "/no/such/file.toml"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/file.toml"));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn play_refuses_an_unknown_opponent() {
+    let out = cmunited(&["play", "--opponent", "rusher"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("rusher"));
+}
