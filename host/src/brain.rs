@@ -8,7 +8,7 @@ use proto::msg::{DetectionFrame, TeamColor};
 
 use crate::{
     control::diff_drive,
-    world::{Vec2, WorldModel},
+    world::{Vec2, WorldConfig, WorldModel},
 };
 
 /// One robot's command for this tick, in host units.
@@ -64,6 +64,8 @@ pub struct BrainConfig {
     pub half_track_m: f32,
     /// Ball radius, m.
     pub ball_radius_m: f32,
+    /// The filters and latencies of the world model.
+    pub world: WorldConfig,
     /// A goto is reached within this distance, m.
     pub arrive_distance_m: f32,
     /// A goto's heading is reached within this angle, rad.
@@ -84,6 +86,7 @@ impl Default for BrainConfig {
             robot_half_size_m: 0.075,
             half_track_m: 0.065,
             ball_radius_m: 0.02135,
+            world: WorldConfig::default(),
             arrive_distance_m: 0.02,
             arrive_heading_rad: 10f32.to_radians(),
             turn_gain: 4.0,
@@ -110,7 +113,7 @@ impl Default for Brain {
 impl Brain {
     /// A brain with `config`, an empty world model, every robot chasing the ball, attacking +x.
     pub fn new(config: BrainConfig) -> Self {
-        Self { config, world: WorldModel::default(), tasks: Vec::new(), attack_sign: 1.0 }
+        Self { config, world: WorldModel::new(config.world), tasks: Vec::new(), attack_sign: 1.0 }
     }
 
     /// The configuration.
@@ -150,7 +153,10 @@ impl Brain {
     pub fn tick(&mut self, frame: &DetectionFrame) -> Vec<WheelCommand> {
         self.world.update(frame, self.config.team, self.attack_sign);
         let robots = self.world.ours.clone();
-        robots.iter().map(|r| self.command(r.id, r.position, r.heading)).collect()
+        let commands: Vec<WheelCommand> =
+            robots.iter().map(|r| self.command(r.id, r.position, r.heading)).collect();
+        self.world.record_commands(commands.iter().map(|c| (c.robot_id, c.left_m_s, c.right_m_s)));
+        commands
     }
 
     fn command(&self, id: u8, p: Vec2, heading: f32) -> WheelCommand {

@@ -8,6 +8,7 @@ pub mod brain;
 pub mod control;
 #[cfg(feature = "sim")]
 pub mod demo;
+pub mod filter;
 pub mod io;
 #[cfg(feature = "sim")]
 pub mod sim_run;

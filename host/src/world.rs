@@ -1,14 +1,33 @@
 //! The world model: what the brain believes about the field at the present tick.
 //!
-//! For now it holds the latest detection of each object; the Kalman filter of the perception
-//! work replaces this with filtered, latency-compensated states.
+//! Detections go through the filters ([`crate::filter`]) in the field frame; the beliefs are
+//! then given at the present time (the frame's capture time plus the vision latency), our
+//! robots carried forward by the commands already sent, all in the brain's frame, in which we
+//! attack +x.
 
 use proto::msg::{DetectionFrame, TeamColor};
+
+use crate::filter::{
+    ball::{BallFilter, BallFilterConfig, BallState},
+    latency::{CommandHistory, DriveState, LatencyConfig, wheels_from_motion},
+    robots::{RobotTracker, TrackerConfig},
+};
 
 /// A point or vector in the field frame, m.
 pub type Vec2 = glam::Vec2;
 
-/// One robot as the brain believes it is.
+/// The filters' configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WorldConfig {
+    /// The ball filter.
+    pub ball: BallFilterConfig,
+    /// The robot trackers.
+    pub tracker: TrackerConfig,
+    /// Latencies and the forward prediction of our robots.
+    pub latency: LatencyConfig,
+}
+
+/// One robot as the brain believes it is now.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotBelief {
     /// Robot id.
@@ -17,6 +36,10 @@ pub struct RobotBelief {
     pub position: Vec2,
     /// Heading, rad in (-π, π].
     pub heading: f32,
+    /// Velocity, m/s.
+    pub velocity: Vec2,
+    /// Turn rate, rad/s.
+    pub turn_rate: f32,
     /// Time of the detection this belief rests on, s.
     pub seen_at_s: f64,
 }
@@ -24,58 +47,114 @@ pub struct RobotBelief {
 /// What the brain believes about the field.
 #[derive(Debug, Clone, Default)]
 pub struct WorldModel {
-    /// The ball's position, m, if ever seen.
+    config: WorldConfig,
+    ball_filter: Option<BallFilter>,
+    tracker: RobotTracker,
+    history: CommandHistory,
+    sign: f32,
+    /// The ball's position now, m, when it is seen (or was, within the filter's coasting time).
     pub ball: Option<Vec2>,
-    /// When the ball was last seen, s.
-    pub ball_seen_at_s: f64,
+    /// The ball's velocity now, m/s (zero when unseen).
+    pub ball_velocity: Vec2,
     /// Our robots, by id.
     pub ours: Vec<RobotBelief>,
-    /// Opponents (position only).
+    /// Opponents (position only, now).
     pub theirs: Vec<Vec2>,
-    /// Time of the latest frame, s.
+    /// The present time: the latest frame's capture time plus the vision latency, s.
     pub now_s: f64,
 }
 
 impl WorldModel {
-    /// Takes a camera frame for team `us`, attacking the field's +x goal when `attack_sign`
-    /// is +1 and its -x goal when -1; the model is kept in the frame where we attack +x.
-    /// Detections with non-finite numbers are dropped.
-    pub fn update(&mut self, frame: &DetectionFrame, us: TeamColor, attack_sign: f32) {
-        let s = if attack_sign < 0.0 { -1.0 } else { 1.0 };
-        let turn = if s < 0.0 { core::f32::consts::PI } else { 0.0 };
-        self.now_s = frame.t_capture_s;
-        if let Some(b) = frame.ball() {
-            let p = Vec2::new(b.x_m, b.y_m) * s;
-            if p.is_finite() {
-                self.ball = Some(p);
-                self.ball_seen_at_s = frame.t_capture_s;
-            }
-        }
-        self.theirs.clear();
-        for r in frame.robots() {
-            let p = Vec2::new(r.x_m, r.y_m) * s;
-            if !p.is_finite() {
-                continue;
-            }
-            if r.team != us {
-                self.theirs.push(p);
-            } else if r.id_known && r.heading_known && r.heading_rad.is_finite() {
-                let belief = RobotBelief {
-                    id: r.id,
-                    position: p,
-                    heading: crate::brain::wrap(r.heading_rad + turn),
-                    seen_at_s: frame.t_capture_s,
-                };
-                match self.ours.iter_mut().find(|o| o.id == r.id) {
-                    Some(o) => *o = belief,
-                    None => self.ours.push(belief),
-                }
-            }
+    /// An empty model with `config`.
+    pub fn new(config: WorldConfig) -> Self {
+        Self {
+            config,
+            ball_filter: Some(BallFilter::new(config.ball)),
+            tracker: RobotTracker::new(config.tracker),
+            sign: 1.0,
+            ..Self::default()
         }
     }
 
-    /// Our robot `id`, if ever seen.
+    /// The filters' configuration.
+    pub fn config(&self) -> &WorldConfig {
+        &self.config
+    }
+
+    /// Takes a camera frame for team `us`, attacking the field's +x goal when `attack_sign`
+    /// is +1 and its -x goal when -1.
+    pub fn update(&mut self, frame: &DetectionFrame, us: TeamColor, attack_sign: f32) {
+        let s = if attack_sign < 0.0 { -1.0 } else { 1.0 };
+        self.sign = s;
+        let turn = if s < 0.0 { core::f32::consts::PI } else { 0.0 };
+        let t = frame.t_capture_s;
+        let now = t + self.config.latency.vision_latency_s;
+        self.now_s = now;
+        let filter = self.ball_filter.get_or_insert_with(|| BallFilter::new(self.config.ball));
+        filter.update(t, frame.ball().map(|b| Vec2::new(b.x_m, b.y_m)));
+        self.tracker.update(frame);
+        match filter.predict(now).filter(|_| filter.is_seen(now)) {
+            Some(b) => {
+                self.ball = Some(b.position * s);
+                self.ball_velocity = b.velocity * s;
+            }
+            None => {
+                self.ball = None;
+                self.ball_velocity = Vec2::ZERO;
+            }
+        }
+        let lat = self.config.latency;
+        self.ours.clear();
+        self.theirs.clear();
+        for tr in self.tracker.tracks() {
+            if tr.team != us {
+                let p = tr.position() + tr.velocity() * (now - t) as f32;
+                self.theirs.push(p * s);
+                continue;
+            }
+            let (Some(id), Some((heading, rate))) = (tr.id, tr.heading()) else { continue };
+            let wheels = wheels_from_motion(tr.velocity(), heading, rate, lat.half_track_m);
+            let seen = DriveState { position: tr.position(), heading, wheels };
+            let d = self.history.forward(&lat, id, seen, t, now);
+            self.ours.push(RobotBelief {
+                id,
+                position: d.position * s,
+                heading: crate::brain::wrap(d.heading + turn),
+                velocity: d.velocity() * s,
+                turn_rate: d.turn_rate(lat.half_track_m),
+                seen_at_s: tr.last_seen_s,
+            });
+        }
+        self.ours.sort_by_key(|r| r.id);
+    }
+
+    /// Records the wheel commands sent now (the brain calls this once per tick).
+    pub fn record_commands(&mut self, commands: impl IntoIterator<Item = (u8, f32, f32)>) {
+        for (id, l, r) in commands {
+            self.history.record(self.now_s, id, l, r);
+        }
+    }
+
+    /// Our robot `id`, if tracked.
     pub fn robot(&self, id: u8) -> Option<&RobotBelief> {
         self.ours.iter().find(|r| r.id == id)
+    }
+
+    /// The ball's predicted state at `t_s`, in the brain's frame (`None` when unseen).
+    pub fn ball_at(&self, t_s: f64) -> Option<BallState> {
+        let f = self.ball_filter.as_ref()?;
+        if !f.is_seen(self.now_s) {
+            return None;
+        }
+        f.predict(t_s).map(|b| BallState {
+            position: b.position * self.sign,
+            velocity: b.velocity * self.sign,
+            t: b.t,
+        })
+    }
+
+    /// The ball filter (in the field frame).
+    pub fn ball_filter(&self) -> Option<&BallFilter> {
+        self.ball_filter.as_ref()
     }
 }

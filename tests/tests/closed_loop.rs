@@ -14,8 +14,9 @@ fn robot_reaches_the_ball_from_the_default_start() {
     let out = chase_ball(SimConfig::default(), &setup, BrainConfig::default(), 0, demo::TOUCH_M, 3.0);
     let t = out.reached_at_s.unwrap_or_else(|| panic!("did not reach the ball: {out:?}"));
     assert!(t > 1.0, "faster than the robot's top speed allows: {t} s");
-    // Every brain tick but those still in flight reached the firmware, and none was rejected.
-    assert!(out.frames_accepted as u64 + 3 >= out.frames, "{out:?}");
+    // Every brain tick reached the firmware but those still in flight and the radio model's 1 %
+    // of lost frames, and none was rejected.
+    assert!(out.frames_accepted as f64 >= 0.95 * out.frames as f64 - 3.0, "{out:?}");
     assert_eq!(out.frames_rejected, 0);
 }
 

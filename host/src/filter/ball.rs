@@ -1,0 +1,302 @@
+//! The ball's Kalman filter and its trajectory prediction.
+//!
+//! State (x, y, vx, vy) in m and m/s, field frame. The motion model is the carpet's: constant
+//! velocity slowed by a constant rolling deceleration along the direction of travel (taken as a
+//! known input computed from the estimate, so the filter stays linear). Measurements are
+//! positions. An innovation outside the gate is an outlier and is dropped; a run of outliers
+//! means the ball really went elsewhere (a kick, a collision) and the filter restarts there.
+//! Without measurements it coasts and, after [`BallFilterConfig::lost_after_s`], says the ball is
+//! unseen: it never invents a ball it has not seen.
+
+use super::{Walls, kalman::ConstantVelocity};
+use crate::world::Vec2;
+
+/// Tuning of the ball filter; every value is a named configuration value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BallFilterConfig {
+    /// Rolling deceleration of the ball on the carpet, m/s².
+    pub rolling_deceleration: f32,
+    /// Standard deviation of a position measurement, m.
+    pub measurement_sigma_m: f32,
+    /// Standard deviation of the unmodelled acceleration (bumps, spin), m/s².
+    pub process_accel_sigma: f32,
+    /// Squared Mahalanobis distance beyond which a measurement is an outlier (χ², 2 dof).
+    pub gate: f32,
+    /// This many outliers in a row restart the filter at the new measurement.
+    pub restart_after_outliers: u32,
+    /// Without a measurement for this long the ball is unseen, s.
+    pub lost_after_s: f64,
+    /// Restitution of the walls in prediction.
+    pub wall_restitution: f32,
+    /// Ball radius, m.
+    pub radius_m: f32,
+    /// The walls the prediction bounces off.
+    pub walls: Walls,
+}
+
+impl Default for BallFilterConfig {
+    fn default() -> Self {
+        Self {
+            rolling_deceleration: 0.4,
+            measurement_sigma_m: 0.003,
+            process_accel_sigma: 1.5,
+            gate: 16.0,
+            restart_after_outliers: 3,
+            lost_after_s: 0.5,
+            wall_restitution: 0.6,
+            radius_m: 0.02135,
+            walls: Walls::ROBOCUP99,
+        }
+    }
+}
+
+/// A ball state: position (m) and velocity (m/s) at a time (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BallState {
+    /// Position, m.
+    pub position: Vec2,
+    /// Velocity, m/s.
+    pub velocity: Vec2,
+    /// Time, s.
+    pub t: f64,
+}
+
+/// The ball filter.
+#[derive(Debug, Clone)]
+pub struct BallFilter {
+    config: BallFilterConfig,
+    kf: Option<ConstantVelocity>,
+    t: f64,
+    last_seen_s: f64,
+    outliers: u32,
+    rejected: u64,
+}
+
+impl BallFilter {
+    /// A filter that has seen nothing.
+    pub fn new(config: BallFilterConfig) -> Self {
+        Self { config, kf: None, t: 0.0, last_seen_s: f64::NEG_INFINITY, outliers: 0, rejected: 0 }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &BallFilterConfig {
+        &self.config
+    }
+
+    /// Measurements dropped as outliers so far.
+    pub fn rejected(&self) -> u64 {
+        self.rejected
+    }
+
+    /// Whether the ball has been seen within [`BallFilterConfig::lost_after_s`] of `now_s`.
+    pub fn is_seen(&self, now_s: f64) -> bool {
+        self.kf.is_some() && now_s - self.last_seen_s <= self.config.lost_after_s
+    }
+
+    /// The estimate at the filter's time (the last frame's capture time).
+    pub fn estimate(&self) -> Option<BallState> {
+        self.kf.map(|kf| BallState { position: kf.position(), velocity: kf.velocity(), t: self.t })
+    }
+
+    /// Position standard deviation of the estimate, m (the larger axis).
+    pub fn position_sigma(&self) -> f32 {
+        self.kf.map_or(f32::INFINITY, |kf| kf.position_sigma())
+    }
+
+    /// Takes one frame captured at `t_s`: a measured position, or `None` when the frame has no
+    /// ball (the filter then coasts). Non-finite measurements are dropped.
+    pub fn update(&mut self, t_s: f64, measured: Option<Vec2>) {
+        let z = measured.filter(|m| m.is_finite());
+        let c = self.config;
+        let Some(kf) = &mut self.kf else {
+            if let Some(z) = z {
+                self.restart(t_s, z);
+            }
+            return;
+        };
+        let dt = (t_s - self.t) as f32;
+        if dt > 0.0 {
+            // Rolling friction as a known input: slows the speed by a·dt, never past zero.
+            let v = kf.velocity();
+            let speed = v.length();
+            let dv =
+                if speed > 0.0 { -v / speed * (c.rolling_deceleration * dt).min(speed) } else { Vec2::ZERO };
+            kf.predict(dt, c.process_accel_sigma, dv);
+            self.t = t_s;
+        }
+        let Some(z) = z else { return };
+        if kf.correct(z, c.measurement_sigma_m, c.gate) {
+            self.outliers = 0;
+            self.last_seen_s = t_s;
+            return;
+        }
+        self.rejected += 1;
+        self.outliers += 1;
+        if self.outliers >= c.restart_after_outliers {
+            // Not noise: the ball went somewhere else (a kick, a collision). Start again here.
+            self.restart(t_s, z);
+        }
+    }
+
+    fn restart(&mut self, t_s: f64, z: Vec2) {
+        self.kf = Some(ConstantVelocity::new(z, Vec2::ZERO, self.config.measurement_sigma_m, 2.0));
+        self.t = t_s;
+        self.last_seen_s = t_s;
+        self.outliers = 0;
+    }
+
+    /// The predicted state at `t_s` (at or after the estimate's time): rolling friction and
+    /// bounces off the walls, none off robots. `None` before the first sighting.
+    pub fn predict(&self, t_s: f64) -> Option<BallState> {
+        let e = self.estimate()?;
+        Some(roll(&self.config, e, t_s))
+    }
+
+    /// The trajectory from `from_s` on, sampled every `step_s` for `horizon_s`: the f(t) of
+    /// interception and of the goalkeeper's entry point.
+    pub fn trajectory(&self, from_s: f64, horizon_s: f64, step_s: f64) -> Option<Trajectory> {
+        let mut s = self.predict(from_s)?;
+        let n = (horizon_s / step_s).ceil().max(1.0) as usize;
+        let mut samples = Vec::with_capacity(n + 1);
+        samples.push(s);
+        for _ in 0..n {
+            s = roll(&self.config, s, s.t + step_s);
+            samples.push(s);
+        }
+        Some(Trajectory { samples, step_s })
+    }
+}
+
+/// A predicted ball trajectory, sampled at a fixed step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    samples: Vec<BallState>,
+    step_s: f64,
+}
+
+impl Trajectory {
+    /// The time of the first sample, s.
+    pub fn start_s(&self) -> f64 {
+        self.samples.first().map_or(0.0, |s| s.t)
+    }
+
+    /// The predicted state `dt_s` after the first sample (linear between samples; the last
+    /// sample beyond the horizon).
+    pub fn at(&self, dt_s: f64) -> BallState {
+        let i = (dt_s.max(0.0) / self.step_s).floor() as usize;
+        let (Some(a), Some(b)) = (self.samples.get(i), self.samples.get(i + 1)) else {
+            return *self.samples.last().unwrap_or(&BallState {
+                position: Vec2::ZERO,
+                velocity: Vec2::ZERO,
+                t: 0.0,
+            });
+        };
+        let w = ((dt_s - i as f64 * self.step_s) / self.step_s) as f32;
+        BallState {
+            position: a.position.lerp(b.position, w),
+            velocity: a.velocity.lerp(b.velocity, w),
+            t: a.t + dt_s - i as f64 * self.step_s,
+        }
+    }
+
+    /// The samples.
+    pub fn samples(&self) -> &[BallState] {
+        &self.samples
+    }
+}
+
+/// Rolls `s` forward to `t_s`: constant deceleration, reflections off the walls (not in the
+/// goal mouths), stopping inside a goal.
+fn roll(c: &BallFilterConfig, s: BallState, t_s: f64) -> BallState {
+    const STEP: f32 = 0.005;
+    let mut remaining = (t_s - s.t).max(0.0) as f32;
+    let (mut p, mut v) = (s.position, s.velocity);
+    let w = &c.walls;
+    let (xmax, ymax) = (w.half_length - c.radius_m, w.half_width - c.radius_m);
+    while remaining > 0.0 && v != Vec2::ZERO {
+        let dt = remaining.min(STEP);
+        remaining -= dt;
+        let speed = v.length();
+        let new_speed = (speed - c.rolling_deceleration * dt).max(0.0);
+        let avg = (speed + new_speed) / 2.0;
+        p += v / speed * avg * dt;
+        v = v / speed * new_speed;
+        if p.y.abs() > ymax && p.x.abs() <= w.half_length {
+            p.y = ymax.copysign(p.y) * 2.0 - p.y;
+            v.y = -v.y * c.wall_restitution;
+        }
+        if p.x.abs() > xmax {
+            if p.y.abs() < w.half_goal - c.radius_m {
+                // Into the goal: it stops at the back of the net.
+                let back = w.half_length + w.goal_depth - c.radius_m;
+                if p.x.abs() >= back {
+                    p.x = back.copysign(p.x);
+                    v = Vec2::ZERO;
+                }
+            } else {
+                p.x = xmax.copysign(p.x) * 2.0 - p.x;
+                v.x = -v.x * c.wall_restitution;
+            }
+        }
+    }
+    BallState { position: p, velocity: v, t: t_s }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_frame_without_a_ball_never_invents_one() {
+        let mut f = BallFilter::new(BallFilterConfig::default());
+        for i in 0..10 {
+            f.update(f64::from(i) / 60.0, None);
+        }
+        assert!(f.estimate().is_none() && !f.is_seen(1.0));
+        f.update(0.2, Some(Vec2::new(0.1, 0.2)));
+        assert!(f.is_seen(0.2));
+        // Coasts through misses, then says unseen.
+        for i in 1..60 {
+            f.update(0.2 + f64::from(i) / 60.0, None);
+        }
+        assert!(f.estimate().is_some());
+        assert!(!f.is_seen(1.2), "seen half a second after the last sighting");
+    }
+
+    #[test]
+    fn tracks_a_rolling_ball_and_rejects_an_outlier() {
+        let c = BallFilterConfig::default();
+        let mut f = BallFilter::new(c);
+        let v0 = Vec2::new(1.0, 0.5);
+        let truth = |t: f64| {
+            let s = BallState { position: Vec2::new(-0.5, -0.3), velocity: v0, t: 0.0 };
+            roll(&c, s, t).position
+        };
+        for i in 0..60 {
+            let t = f64::from(i) / 60.0;
+            let z = if i == 40 { truth(t) + Vec2::new(0.3, 0.0) } else { truth(t) };
+            f.update(t, Some(z));
+        }
+        assert_eq!(f.rejected(), 1);
+        let e = f.estimate().expect("estimate");
+        assert!((e.position - truth(e.t)).length() < 0.005, "{e:?}");
+        let speed = v0.length() - c.rolling_deceleration * e.t as f32;
+        assert!((e.velocity.length() - speed).abs() < 0.05, "{e:?} vs {speed}");
+    }
+
+    #[test]
+    fn prediction_bounces_off_a_long_wall_and_stops_in_the_goal() {
+        let c = BallFilterConfig::default();
+        let w = c.walls;
+        let s = BallState { position: Vec2::new(0.0, 0.6), velocity: Vec2::new(0.0, 1.0), t: 0.0 };
+        let later = roll(&c, s, 0.5);
+        assert!(later.velocity.y < 0.0 && later.position.y < w.half_width, "{later:?}");
+        let s = BallState { position: Vec2::new(1.0, 0.0), velocity: Vec2::new(2.0, 0.0), t: 0.0 };
+        let later = roll(&c, s, 2.0);
+        assert!(later.position.x > w.half_length && later.velocity == Vec2::ZERO, "{later:?}");
+        // A ball that stops on its own: 1 m/s at 0.4 m/s² rolls 1.25 m.
+        let s = BallState { position: Vec2::new(-0.6, 0.0), velocity: Vec2::new(1.0, 0.0), t: 0.0 };
+        let later = roll(&c, s, 5.0);
+        assert!((later.position.x - 0.65).abs() < 0.01 && later.velocity == Vec2::ZERO, "{later:?}");
+    }
+}

@@ -1,0 +1,142 @@
+//! Our robots carried forward through the latency: a frame shows where a robot was when it was
+//! exposed, but the commands sent since then are already moving it. From the frame's time to
+//! now, the robot's wheel speeds are taken to follow the commands in effect (each effective one
+//! radio latency after it was sent) with the motors' first-order lag.
+
+use std::collections::VecDeque;
+
+use crate::{brain::wrap, world::Vec2};
+
+/// The latencies and the drive model of the forward prediction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LatencyConfig {
+    /// From exposure to the frame reaching the brain, s.
+    pub vision_latency_s: f64,
+    /// From the brain's send to the robot acting on the command, s.
+    pub command_latency_s: f64,
+    /// Time constant of the wheels following a command, s.
+    pub motor_time_constant_s: f32,
+    /// Half the distance between the wheels, m.
+    pub half_track_m: f32,
+}
+
+impl Default for LatencyConfig {
+    fn default() -> Self {
+        Self {
+            vision_latency_s: 0.030,
+            command_latency_s: 0.010,
+            motor_time_constant_s: 0.08,
+            half_track_m: 0.065,
+        }
+    }
+}
+
+/// A robot's pose and wheel speeds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveState {
+    /// Position, m.
+    pub position: Vec2,
+    /// Heading, rad.
+    pub heading: f32,
+    /// Left and right wheel surface speeds, m/s.
+    pub wheels: (f32, f32),
+}
+
+impl DriveState {
+    /// Velocity of the centre, m/s.
+    pub fn velocity(&self) -> Vec2 {
+        let v = (self.wheels.0 + self.wheels.1) / 2.0;
+        Vec2::new(self.heading.cos(), self.heading.sin()) * v
+    }
+
+    /// Turn rate, rad/s, for half track `half_track`.
+    pub fn turn_rate(&self, half_track: f32) -> f32 {
+        (self.wheels.1 - self.wheels.0) / (2.0 * half_track)
+    }
+}
+
+/// The wheel commands sent lately, per robot.
+#[derive(Debug, Clone, Default)]
+pub struct CommandHistory {
+    sent: VecDeque<(f64, u8, f32, f32)>,
+}
+
+impl CommandHistory {
+    /// Records robot `id`'s command, sent at `t_s`.
+    pub fn record(&mut self, t_s: f64, id: u8, left: f32, right: f32) {
+        self.sent.push_back((t_s, id, left, right));
+        // Half a second is far more than any latency.
+        while self.sent.front().is_some_and(|(t, ..)| *t < t_s - 0.5) {
+            self.sent.pop_front();
+        }
+    }
+
+    /// `state`, observed at `from_s`, carried forward to `to_s`.
+    pub fn forward(
+        &self,
+        c: &LatencyConfig,
+        id: u8,
+        mut state: DriveState,
+        from_s: f64,
+        to_s: f64,
+    ) -> DriveState {
+        const STEP: f64 = 0.004;
+        // This robot's commands, by the time they take effect: the last one before `from_s`
+        // and every one after it.
+        let mine: Vec<(f64, f32, f32)> = self
+            .sent
+            .iter()
+            .filter(|e| e.1 == id)
+            .map(|&(t, _, l, r)| (t + c.command_latency_s, l, r))
+            .collect();
+        let first = mine.iter().rposition(|e| e.0 <= from_s).unwrap_or(0);
+        let mine = &mine[first..];
+        let mut next = 0;
+        let mut t = from_s;
+        while t < to_s {
+            let dt = STEP.min(to_s - t);
+            while next < mine.len() && mine[next].0 <= t {
+                next += 1;
+            }
+            if let Some(&(_, l, r)) = next.checked_sub(1).and_then(|i| mine.get(i)) {
+                let k = (dt as f32 / c.motor_time_constant_s).min(1.0);
+                state.wheels.0 += (l - state.wheels.0) * k;
+                state.wheels.1 += (r - state.wheels.1) * k;
+            }
+            let w = state.turn_rate(c.half_track_m);
+            let mid = state.heading + w * dt as f32 / 2.0;
+            let v = (state.wheels.0 + state.wheels.1) / 2.0;
+            state.position += Vec2::new(mid.cos(), mid.sin()) * v * dt as f32;
+            state.heading = wrap(state.heading + w * dt as f32);
+            t += dt;
+        }
+        state
+    }
+}
+
+/// The wheel speeds that give velocity `v` (m/s) along `heading` and turn rate `w` (rad/s):
+/// the forward component of `v` only (a differential drive cannot slide sideways).
+pub fn wheels_from_motion(v: Vec2, heading: f32, w: f32, half_track: f32) -> (f32, f32) {
+    let fwd = v.dot(Vec2::new(heading.cos(), heading.sin()));
+    (fwd - w * half_track, fwd + w * half_track)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_commanded_turn_carries_the_pose_forward() {
+        let c = LatencyConfig { motor_time_constant_s: 1e-3, ..LatencyConfig::default() };
+        let mut h = CommandHistory::default();
+        // Spin on the spot at 2 rad/s from t = 0 (effective at 10 ms).
+        h.record(0.0, 1, -0.13, 0.13);
+        let s = DriveState { position: Vec2::ZERO, heading: 0.0, wheels: (0.0, 0.0) };
+        let later = h.forward(&c, 1, s, 0.0, 0.11);
+        assert!((later.heading - 0.2).abs() < 0.01, "{later:?}");
+        assert!(later.position.length() < 1e-3);
+        // Another robot's commands do not move robot 2.
+        let other = h.forward(&c, 2, s, 0.0, 0.11);
+        assert_eq!(other.heading, 0.0);
+    }
+}

@@ -1,0 +1,157 @@
+//! Trackers of the robots of both teams: position and velocity (a constant-velocity Kalman
+//! filter), heading and turn rate when the pattern gives one. Our robots and any robot seen
+//! with an id keep that id; robots seen by their team marker alone (the opponents of 1999) are
+//! matched to the nearest track of their team, so identities survive missed frames.
+
+use proto::msg::{DetectionFrame, RobotDetection, TeamColor};
+
+use super::kalman::{ConstantVelocity, Heading};
+use crate::world::Vec2;
+
+/// Tuning of the robot trackers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackerConfig {
+    /// Standard deviation of a position measurement, m.
+    pub position_sigma_m: f32,
+    /// Standard deviation of a heading measurement, rad.
+    pub heading_sigma_rad: f32,
+    /// Unmodelled acceleration, m/s².
+    pub accel_sigma: f32,
+    /// Unmodelled angular acceleration, rad/s².
+    pub angular_accel_sigma: f32,
+    /// A detection without an id joins the nearest track of its team within this distance, m.
+    pub association_m: f32,
+    /// A track unseen this long is dropped, s.
+    pub lost_after_s: f64,
+}
+
+impl Default for TrackerConfig {
+    fn default() -> Self {
+        Self {
+            position_sigma_m: 0.003,
+            heading_sigma_rad: 0.02,
+            accel_sigma: 4.0,
+            angular_accel_sigma: 40.0,
+            association_m: 0.2,
+            lost_after_s: 0.5,
+        }
+    }
+}
+
+/// One tracked robot, at the time of the last frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotTrack {
+    /// Team marker.
+    pub team: TeamColor,
+    /// Robot id, when its pattern gives one.
+    pub id: Option<u8>,
+    pos: ConstantVelocity,
+    heading: Option<Heading>,
+    /// When the last detection was taken, s.
+    pub last_seen_s: f64,
+}
+
+impl RobotTrack {
+    /// Position, m.
+    pub fn position(&self) -> Vec2 {
+        self.pos.position()
+    }
+    /// Velocity, m/s.
+    pub fn velocity(&self) -> Vec2 {
+        self.pos.velocity()
+    }
+    /// Heading (rad) and turn rate (rad/s), when known.
+    pub fn heading(&self) -> Option<(f32, f32)> {
+        self.heading.map(|h| (h.angle(), h.rate()))
+    }
+}
+
+/// Every robot on the field.
+#[derive(Debug, Clone, Default)]
+pub struct RobotTracker {
+    config: TrackerConfig,
+    tracks: Vec<RobotTrack>,
+    t: f64,
+}
+
+impl RobotTracker {
+    /// An empty tracker.
+    pub fn new(config: TrackerConfig) -> Self {
+        Self { config, tracks: Vec::new(), t: 0.0 }
+    }
+
+    /// The tracks, at the time of the last frame.
+    pub fn tracks(&self) -> &[RobotTrack] {
+        &self.tracks
+    }
+
+    /// The track of `team`'s robot `id`.
+    pub fn robot(&self, team: TeamColor, id: u8) -> Option<&RobotTrack> {
+        self.tracks.iter().find(|t| t.team == team && t.id == Some(id))
+    }
+
+    /// Takes one frame: predicts every track to its capture time, matches detections to
+    /// tracks, corrects them, starts tracks for new robots and drops lost ones.
+    pub fn update(&mut self, frame: &DetectionFrame) {
+        let c = self.config;
+        let t = frame.t_capture_s;
+        let dt = (t - self.t).max(0.0) as f32;
+        self.t = t;
+        for tr in &mut self.tracks {
+            tr.pos.predict(dt, c.accel_sigma, Vec2::ZERO);
+            if let Some(h) = &mut tr.heading {
+                h.predict(dt, c.angular_accel_sigma);
+            }
+        }
+        let mut taken = vec![false; self.tracks.len()];
+        for d in frame.robots() {
+            let z = Vec2::new(d.x_m, d.y_m);
+            if !z.is_finite() || (d.heading_known && !d.heading_rad.is_finite()) {
+                continue;
+            }
+            let found = if d.id_known {
+                self.tracks.iter().position(|tr| tr.team == d.team && tr.id == Some(d.id))
+            } else {
+                self.nearest_free(d, z, &taken)
+            };
+            match found {
+                Some(i) => {
+                    taken[i] = true;
+                    let tr = &mut self.tracks[i];
+                    if !tr.pos.correct(z, c.position_sigma_m, f32::INFINITY) {
+                        continue;
+                    }
+                    if d.heading_known {
+                        match &mut tr.heading {
+                            Some(h) => h.correct(d.heading_rad, c.heading_sigma_rad),
+                            None => tr.heading = Some(Heading::new(d.heading_rad, c.heading_sigma_rad)),
+                        }
+                    }
+                    tr.last_seen_s = t;
+                }
+                None => {
+                    self.tracks.push(RobotTrack {
+                        team: d.team,
+                        id: d.id_known.then_some(d.id),
+                        pos: ConstantVelocity::new(z, Vec2::ZERO, c.position_sigma_m, 1.0),
+                        heading: d.heading_known.then(|| Heading::new(d.heading_rad, c.heading_sigma_rad)),
+                        last_seen_s: t,
+                    });
+                    taken.push(true);
+                }
+            }
+        }
+        self.tracks.retain(|tr| t - tr.last_seen_s <= c.lost_after_s);
+    }
+
+    fn nearest_free(&self, d: &RobotDetection, z: Vec2, taken: &[bool]) -> Option<usize> {
+        self.tracks
+            .iter()
+            .enumerate()
+            .filter(|(i, tr)| tr.team == d.team && tr.id.is_none() && !taken[*i])
+            .map(|(i, tr)| (i, (tr.position() - z).length()))
+            .filter(|(_, dist)| *dist <= self.config.association_m)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+}
