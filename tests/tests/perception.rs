@@ -1,0 +1,87 @@
+//! Accuracy of the world model on the simulator with its default noise and latency: the ball
+//! now, the ball 0.5 s ahead, our robots' headings. Prints the figures it asserts.
+
+use host::{BrainConfig, sim_run::SimLoop, world::Vec2};
+use proto::msg::TeamColor;
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+use sim::{RobotSetup, Setup, SimConfig};
+
+fn median(mut v: Vec<f32>) -> f32 {
+    v.sort_by(f32::total_cmp);
+    v[v.len() / 2]
+}
+
+#[test]
+fn ball_filter_accuracy_now_and_half_a_second_ahead() {
+    let mut rng = Pcg64::seed_from_u64(5);
+    let (mut now_err, mut ahead_err) = (Vec::new(), Vec::new());
+    for trial in 0..40u64 {
+        let speed = rng.random_range(0.5..2.0f32);
+        let dir = rng.random_range(-3.14..3.14f32);
+        let setup = Setup {
+            ball_xy: (rng.random_range(-0.8..0.8), rng.random_range(-0.4..0.4)),
+            ball_velocity: (speed * dir.cos(), speed * dir.sin()),
+            robots: vec![],
+        };
+        let mut lp =
+            SimLoop::new(SimConfig { seed: trial, ..SimConfig::default() }, &setup, BrainConfig::default());
+        let mut pending: Vec<(f64, Vec2)> = Vec::new();
+        while lp.sim.time() < 3.0 {
+            let frames = lp.frames;
+            lp.step();
+            let t = lp.sim.time();
+            let b = lp.sim.ball();
+            let truth = Vec2::new(b.x, b.y);
+            pending.retain(|(due, p)| {
+                if *due <= t + 1e-9 {
+                    ahead_err.push((*p - truth).length());
+                    false
+                } else {
+                    true
+                }
+            });
+            if lp.frames == frames || t < 0.3 {
+                continue;
+            }
+            let w = lp.brain.world();
+            if let Some(est) = w.ball_at(t) {
+                now_err.push((est.position - truth).length());
+            }
+            if let Some(p) = w.ball_at(t + 0.5) {
+                pending.push((t + 0.5, p.position));
+            }
+        }
+    }
+    let (now, ahead) = (median(now_err), median(ahead_err));
+    println!("ball position error, median: now {:.2} mm, 0.5 s ahead {:.1} mm", now * 1e3, ahead * 1e3);
+    assert!(now <= 0.01, "ball now: {now} m");
+    assert!(ahead <= 0.05, "ball 0.5 s ahead: {ahead} m");
+}
+
+#[test]
+fn robot_heading_accuracy_while_driving() {
+    let mut errs = Vec::new();
+    for seed in 0..6u64 {
+        let setup = Setup {
+            ball_xy: (0.6 - 0.2 * seed as f32, 0.4),
+            ball_velocity: (0.0, -0.5),
+            robots: vec![RobotSetup { team: TeamColor::Yellow, id: 0, x: -0.7, y: -0.3, heading: 2.0 }],
+        };
+        let mut lp = SimLoop::new(SimConfig { seed, ..SimConfig::default() }, &setup, BrainConfig::default());
+        while lp.sim.time() < 3.0 {
+            let frames = lp.frames;
+            lp.step();
+            if lp.frames == frames || lp.sim.time() < 0.3 {
+                continue;
+            }
+            let truth = lp.sim.robot(TeamColor::Yellow, 0).expect("robot");
+            if let Some(r) = lp.brain.world().robot(0) {
+                errs.push(host::brain::wrap(r.heading - truth.heading).abs().to_degrees());
+            }
+        }
+    }
+    let m = median(errs);
+    println!("our robot heading error, median while driving: {m:.2} deg");
+    assert!(m <= 3.0, "heading: {m} deg");
+}
