@@ -18,7 +18,7 @@ fn ball_filter_accuracy_now_and_half_a_second_ahead() {
     let (mut now_err, mut ahead_err) = (Vec::new(), Vec::new());
     for trial in 0..40u64 {
         let speed = rng.random_range(0.5..2.0f32);
-        let dir = rng.random_range(-3.14..3.14f32);
+        let dir = rng.random_range(-core::f32::consts::PI..core::f32::consts::PI);
         let setup = Setup {
             ball_xy: (rng.random_range(-0.8..0.8), rng.random_range(-0.4..0.4)),
             ball_velocity: (speed * dir.cos(), speed * dir.sin()),
