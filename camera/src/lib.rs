@@ -1,0 +1,207 @@
+//! The overhead camera: a pinhole with two-term radial distortion, posed over the field.
+//!
+//! One model, shared by the simulator (which renders frames through it) and the host's vision
+//! (which maps pixels back to the field): [`Camera::project`] takes a field point at a height to
+//! a pixel, [`Camera::unproject`] a pixel to the field point at a given height (robot tops at
+//! the robot's height, the ball at its radius). [`fit`] estimates a camera from known field
+//! points and their pixels.
+//!
+//! Frames: the field frame has its origin at the centre, x along the field, y across, z up. The
+//! camera frame has z along the optical axis, x to the right of the image, y down the image.
+
+mod fit;
+
+pub use fit::{FitError, FitReport, fit};
+use glam::{Mat3, Vec2, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// A calibrated camera.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Camera {
+    /// Image width, px.
+    pub width: u32,
+    /// Image height, px.
+    pub height: u32,
+    /// Focal lengths, px.
+    pub fx: f32,
+    /// Focal lengths, px.
+    pub fy: f32,
+    /// Principal point, px.
+    pub cx: f32,
+    /// Principal point, px.
+    pub cy: f32,
+    /// Radial distortion: r' = r (1 + k1 r² + k2 r⁴) in normalised image coordinates.
+    pub k1: f32,
+    /// Radial distortion, fourth order.
+    pub k2: f32,
+    /// Camera centre in the field frame, m.
+    pub position: [f32; 3],
+    /// Rotation from the field frame to the camera frame as a rotation vector (axis · angle),
+    /// rad. `[π, 0, 0]` looks straight down with the image's x along the field's x.
+    pub rotation: [f32; 3],
+}
+
+/// Why a calibration file was refused.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CalibrationError(pub String);
+
+impl core::fmt::Display for CalibrationError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for CalibrationError {}
+
+impl Camera {
+    /// A 640 × 480 camera 3 m above the centre of the field, looking straight down, with a lens
+    /// wide enough for the RoboCup-99 field and a little barrel distortion.
+    pub fn overhead_default() -> Self {
+        Self {
+            width: 640,
+            height: 480,
+            fx: 600.0,
+            fy: 600.0,
+            cx: 320.0,
+            cy: 240.0,
+            k1: -0.05,
+            k2: 0.0,
+            position: [0.0, 0.0, 3.0],
+            rotation: [core::f32::consts::PI, 0.0, 0.0],
+        }
+    }
+
+    /// Reads a calibration file (TOML, the fields of [`Camera`]).
+    ///
+    /// # Errors
+    /// The file cannot be read, has an unknown or missing key, or impossible values.
+    pub fn load(path: &std::path::Path) -> Result<Self, CalibrationError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CalibrationError(format!("cannot read calibration {}: {e}", path.display())))?;
+        Self::parse(&text).map_err(|e| CalibrationError(format!("{}: {e}", path.display())))
+    }
+
+    /// Parses calibration text.
+    ///
+    /// # Errors
+    /// As [`load`](Self::load).
+    pub fn parse(text: &str) -> Result<Self, CalibrationError> {
+        let c: Self = toml::from_str(text).map_err(|e| CalibrationError(e.to_string()))?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// The calibration as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Checks that every value is finite and the image and focal lengths are positive.
+    ///
+    /// # Errors
+    /// The first impossible value, by name.
+    pub fn validate(&self) -> Result<(), CalibrationError> {
+        if self.width == 0 || self.height == 0 {
+            return Err(CalibrationError(format!("image size {}x{} is empty", self.width, self.height)));
+        }
+        let named = [("fx", self.fx), ("fy", self.fy), ("cx", self.cx), ("cy", self.cy), ("k1", self.k1), ("k2", self.k2)];
+        for (n, v) in named.into_iter().chain(self.position.map(|v| ("position", v))).chain(self.rotation.map(|v| ("rotation", v))) {
+            if !v.is_finite() {
+                return Err(CalibrationError(format!("{n} = {v} is not a finite number")));
+            }
+        }
+        if self.fx <= 0.0 || self.fy <= 0.0 {
+            return Err(CalibrationError(format!("focal lengths fx = {}, fy = {} must be positive", self.fx, self.fy)));
+        }
+        Ok(())
+    }
+
+    /// Rotation matrix from the field frame to the camera frame.
+    pub fn rotation_matrix(&self) -> Mat3 {
+        let r = Vec3::from(self.rotation);
+        let angle = r.length();
+        if angle < 1e-9 { Mat3::IDENTITY } else { Mat3::from_axis_angle(r / angle, angle) }
+    }
+
+    fn distort(&self, p: Vec2) -> Vec2 {
+        let r2 = p.length_squared();
+        p * (1.0 + self.k1 * r2 + self.k2 * r2 * r2)
+    }
+
+    fn undistort(&self, d: Vec2) -> Vec2 {
+        // Fixed-point iteration: converges in a few steps for the mild distortion of real lenses.
+        let mut p = d;
+        for _ in 0..8 {
+            let r2 = p.length_squared();
+            p = d / (1.0 + self.k1 * r2 + self.k2 * r2 * r2);
+        }
+        p
+    }
+
+    /// The pixel (x right, y down) where the field point `p` (m) is seen; `None` behind the camera.
+    pub fn project(&self, p: Vec3) -> Option<Vec2> {
+        let c = self.rotation_matrix() * (p - Vec3::from(self.position));
+        if c.z <= 1e-6 {
+            return None;
+        }
+        let d = self.distort(Vec2::new(c.x / c.z, c.y / c.z));
+        Some(Vec2::new(self.fx * d.x + self.cx, self.fy * d.y + self.cy))
+    }
+
+    /// The field point at height `h` (m) seen at pixel `px`; `None` when that ray misses the
+    /// plane (it points up, or along it).
+    pub fn unproject(&self, px: Vec2, h: f32) -> Option<Vec2> {
+        let n = self.undistort(Vec2::new((px.x - self.cx) / self.fx, (px.y - self.cy) / self.fy));
+        let ray = self.rotation_matrix().transpose() * Vec3::new(n.x, n.y, 1.0);
+        let o = Vec3::from(self.position);
+        if ray.z.abs() < 1e-9 {
+            return None;
+        }
+        let s = (h - o.z) / ray.z;
+        (s > 0.0).then(|| Vec2::new(o.x + s * ray.x, o.y + s * ray.y))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn straight_down_maps_the_centre_to_the_principal_point() {
+        let c = Camera::overhead_default();
+        let px = c.project(Vec3::ZERO).expect("in view");
+        assert!((px - Vec2::new(320.0, 240.0)).length() < 1e-3, "{px}");
+        // +x of the field goes right in the image; +y of the field goes up (rows decrease).
+        let right = c.project(Vec3::new(0.5, 0.0, 0.0)).expect("in view");
+        let up = c.project(Vec3::new(0.0, 0.5, 0.0)).expect("in view");
+        assert!(right.x > 320.0 && (right.y - 240.0).abs() < 1e-3);
+        assert!(up.y < 240.0 && (up.x - 320.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn unproject_inverts_project_at_every_height() {
+        let mut c = Camera::overhead_default();
+        c.k1 = -0.12;
+        c.k2 = 0.02;
+        c.rotation = [3.1, 0.05, -0.03];
+        c.position = [0.05, -0.02, 2.8];
+        for &(x, y, h) in &[(0.0, 0.0, 0.0), (1.3, 0.7, 0.0), (-1.2, 0.6, 0.15), (0.4, -0.7, 0.021)] {
+            let px = c.project(Vec3::new(x, y, h)).expect("in view");
+            let back = c.unproject(px, h).expect("on the plane");
+            assert!((back - Vec2::new(x, y)).length() < 1e-4, "({x}, {y}, {h}) -> {px} -> {back}");
+        }
+    }
+
+    #[test]
+    fn the_file_format_round_trips_and_bad_files_are_named() {
+        let c = Camera::overhead_default();
+        assert_eq!(Camera::parse(&c.to_toml()), Ok(c));
+        let e = Camera::parse(&c.to_toml().replace("fx = 600.0", "fx = -1.0")).expect_err("bad fx");
+        assert!(e.0.contains("fx"), "{e}");
+        let e = Camera::parse(&format!("{}\nzoom = 2.0\n", c.to_toml())).expect_err("unknown key");
+        assert!(e.0.contains("zoom"), "{e}");
+        let e = Camera::parse(&c.to_toml().replace("k1 = -0.05\n", "")).expect_err("missing key");
+        assert!(e.0.contains("k1"), "{e}");
+    }
+}
