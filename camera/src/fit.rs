@@ -135,7 +135,10 @@ pub fn fit(initial: &Camera, points: &[(Vec3, Vec2)]) -> Result<(Camera, FitRepo
     }
     let camera = from_params(initial, &p);
     camera.validate().map_err(|e| FitError(format!("the fit diverged: {e}")))?;
-    let errs: Vec<f32> = points.iter().map(|(w, px)| camera.project(*w).map_or(f32::INFINITY, |q| (q - *px).length())).collect();
+    let errs: Vec<f32> = points
+        .iter()
+        .map(|(w, px)| camera.project(*w).map_or(f32::INFINITY, |q| (q - *px).length()))
+        .collect();
     let rms = (errs.iter().map(|e| e * e).sum::<f32>() / errs.len() as f32).sqrt();
     let max = errs.iter().copied().fold(0.0, f32::max);
     if !rms.is_finite() {

@@ -10,6 +10,7 @@
 //! camera frame has z along the optical axis, x to the right of the image, y down the image.
 
 mod fit;
+pub mod pattern;
 
 pub use fit::{FitError, FitReport, fit};
 use glam::{Mat3, Vec2, Vec3};
@@ -105,14 +106,28 @@ impl Camera {
         if self.width == 0 || self.height == 0 {
             return Err(CalibrationError(format!("image size {}x{} is empty", self.width, self.height)));
         }
-        let named = [("fx", self.fx), ("fy", self.fy), ("cx", self.cx), ("cy", self.cy), ("k1", self.k1), ("k2", self.k2)];
-        for (n, v) in named.into_iter().chain(self.position.map(|v| ("position", v))).chain(self.rotation.map(|v| ("rotation", v))) {
+        let named = [
+            ("fx", self.fx),
+            ("fy", self.fy),
+            ("cx", self.cx),
+            ("cy", self.cy),
+            ("k1", self.k1),
+            ("k2", self.k2),
+        ];
+        for (n, v) in named
+            .into_iter()
+            .chain(self.position.map(|v| ("position", v)))
+            .chain(self.rotation.map(|v| ("rotation", v)))
+        {
             if !v.is_finite() {
                 return Err(CalibrationError(format!("{n} = {v} is not a finite number")));
             }
         }
         if self.fx <= 0.0 || self.fy <= 0.0 {
-            return Err(CalibrationError(format!("focal lengths fx = {}, fy = {} must be positive", self.fx, self.fy)));
+            return Err(CalibrationError(format!(
+                "focal lengths fx = {}, fy = {} must be positive",
+                self.fx, self.fy
+            )));
         }
         Ok(())
     }

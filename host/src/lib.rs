@@ -14,6 +14,7 @@ pub mod io;
 pub mod sim_run;
 #[cfg(feature = "sim")]
 pub mod summary;
+pub mod vision;
 pub mod world;
 
 pub use brain::{Brain, BrainConfig, WheelCommand};
