@@ -11,6 +11,7 @@ pub mod field;
 pub mod hal;
 pub mod radio;
 pub mod referee;
+pub mod render;
 pub mod robot;
 pub mod scenario;
 pub mod teams;

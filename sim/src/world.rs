@@ -11,6 +11,7 @@ use crate::{
     camera::Camera,
     hal::{self, SimRobotHw, bridge},
     radio::RadioChannel,
+    render::{RenderedFrame, Renderer},
     robot::{apply_drive, ball_on_kicker, covers, to_body},
 };
 
@@ -184,6 +185,9 @@ pub struct Sim {
     steps: u64,
     firmware_ticks: u64,
     events: Vec<SimEvent>,
+    renderer: Option<Renderer>,
+    rendered: std::collections::VecDeque<(f64, RenderedFrame)>,
+    arrived: Option<RenderedFrame>,
 }
 
 impl core::fmt::Debug for Sim {
@@ -264,6 +268,9 @@ impl Sim {
             steps: 0,
             firmware_ticks: 0,
             events: Vec::new(),
+            renderer: None,
+            rendered: Default::default(),
+            arrived: None,
         }
     }
 
@@ -331,10 +338,38 @@ impl Sim {
         let now = self.time();
         self.detect_touches(now);
         if self.camera.exposes_at(now) {
+            if let Some(r) = &self.renderer {
+                let robots: Vec<RobotState> = self.robots().collect();
+                let c = &self.config;
+                let frame = r.render(
+                    &self.ball(),
+                    c.ball.radius,
+                    &robots,
+                    c.robot.half_size,
+                    c.robot.height,
+                    now,
+                    &mut self.rng,
+                );
+                self.rendered.push_back((now + c.camera.latency_s, frame));
+            }
             let truth = self.truth_frame();
             self.camera.expose(truth, now, &mut self.rng);
         }
+        if self.rendered.front().is_some_and(|(t, _)| *t <= now + 1e-9) {
+            self.arrived = self.rendered.pop_front().map(|(_, f)| f);
+        }
         self.camera.deliver_due(now)
+    }
+
+    /// Renders camera frames from now on (at the camera's rate, delivered after its latency),
+    /// besides the detection frames.
+    pub fn enable_rendering(&mut self, renderer: Renderer) {
+        self.renderer = Some(renderer);
+    }
+
+    /// The rendered frame that reached the host during the last step, if any.
+    pub fn take_rendered(&mut self) -> Option<RenderedFrame> {
+        self.arrived.take()
     }
 
     /// Runs every robot's firmware at its own rate up to `until_s`; keeps the last motor

@@ -1,0 +1,107 @@
+//! The pixel pipeline end to end: the simulator renders a frame through the camera model (lens
+//! distortion, uneven light, pixel noise), the host's vision finds the ball and the robots,
+//! and the detections match the simulator's ground truth.
+
+use camera::Camera;
+use host::vision::{ColorCalibration, FrameRef, PixelFormat, Vision, VisionConfig, lut::SIM_CALIBRATION};
+use proto::msg::TeamColor;
+use sim::{
+    RobotSetup, Setup, Sim, SimConfig,
+    render::{RenderConfig, Renderer},
+};
+
+fn scene() -> Setup {
+    let mut robots = Vec::new();
+    // Ours spread over the field (the corners too, where the lens distorts most); theirs in
+    // between. No two robots overlap.
+    let ours =
+        [(-1.1, 0.55, 0.3), (-0.6, -0.5, 2.0), (-0.2, 0.2, -1.2), (0.3, -0.15, 3.0), (1.1, 0.55, -2.6)];
+    let theirs = [(-1.1, -0.55), (-0.6, 0.25), (0.2, 0.5), (0.7, -0.1), (1.1, -0.3)];
+    for (id, (&(x, y, h), &(ox, oy))) in ours.iter().zip(&theirs).enumerate() {
+        robots.push(RobotSetup { team: TeamColor::Yellow, id: id as u8 + 2, x, y, heading: h });
+        robots.push(RobotSetup { team: TeamColor::Blue, id: id as u8, x: ox, y: oy, heading: h + 1.0 });
+    }
+    Setup { ball_xy: (1.2, -0.65), ball_velocity: (0.0, 0.0), robots }
+}
+
+fn first_rendered(sim: &mut Sim) -> sim::render::RenderedFrame {
+    for _ in 0..100 {
+        sim.step();
+        if let Some(f) = sim.take_rendered() {
+            return f;
+        }
+    }
+    panic!("no frame rendered")
+}
+
+fn run(camera: Camera) {
+    let mut sim = Sim::new(SimConfig::default(), &scene());
+    sim.enable_rendering(Renderer::new(
+        RenderConfig { camera, ..RenderConfig::default() },
+        &sim.config().field,
+    ));
+    let frame = first_rendered(&mut sim);
+    let colors = ColorCalibration::parse(SIM_CALIBRATION).expect("calibration");
+    let mut vision = Vision::new(VisionConfig::default(), &colors, camera).expect("vision");
+    let f = FrameRef::new(PixelFormat::Yuyv, frame.width, frame.height, &frame.yuyv).expect("frame");
+    let det = vision.process(&f, frame.t_capture_s, 0).expect("processed");
+
+    let b = sim.ball();
+    let seen = det.ball().expect("ball found");
+    let err = (seen.x_m - b.x).hypot(seen.y_m - b.y);
+    assert!(err < 0.01, "ball off by {err} m: {seen:?} vs {b:?}");
+
+    for truth in sim.robots() {
+        let found: Vec<_> = det
+            .robots()
+            .iter()
+            .filter(|d| d.team == truth.team && (d.x_m - truth.x).hypot(d.y_m - truth.y) < 0.03)
+            .collect();
+        assert_eq!(found.len(), 1, "{truth:?} seen {} times in {:?}", found.len(), det.robots());
+        let d = found[0];
+        let pos_err = (d.x_m - truth.x).hypot(d.y_m - truth.y);
+        assert!(pos_err < 0.01, "{:?} {} off by {pos_err} m", truth.team, truth.id);
+        if truth.team == TeamColor::Yellow {
+            assert!(d.id_known && d.heading_known, "{d:?}");
+            assert_eq!(d.id, truth.id);
+            let h_err = host::brain::wrap(d.heading_rad - truth.heading).abs().to_degrees();
+            assert!(h_err < 3.0, "robot {} heading off by {h_err} deg", truth.id);
+        } else {
+            assert!(!d.id_known && !d.heading_known, "opponents carry team markers only: {d:?}");
+        }
+    }
+    assert_eq!(det.robots().len(), 10, "{:?}", det.robots());
+}
+
+#[test]
+fn rendered_frames_give_the_ground_truth_through_the_default_camera() {
+    run(Camera::overhead_default());
+}
+
+#[test]
+fn rendered_frames_give_the_ground_truth_through_a_tilted_distorted_camera() {
+    run(Camera {
+        k1: -0.15,
+        k2: 0.03,
+        rotation: [3.08, 0.04, 0.03],
+        position: [0.06, -0.04, 3.1],
+        ..Camera::overhead_default()
+    });
+}
+
+#[test]
+fn a_frame_of_the_wrong_size_is_refused() {
+    let colors = ColorCalibration::parse(SIM_CALIBRATION).expect("calibration");
+    let mut vision =
+        Vision::new(VisionConfig::default(), &colors, Camera::overhead_default()).expect("vision");
+    assert!(FrameRef::new(PixelFormat::Yuyv, 640, 480, &[0; 100]).is_err());
+    assert!(FrameRef::new(PixelFormat::Yuyv, 641, 1, &[0; 1282]).is_err());
+    let small = vec![0; 320 * 240 * 2];
+    let f = FrameRef::new(PixelFormat::Yuyv, 320, 240, &small).expect("consistent");
+    assert!(vision.process(&f, 0.0, 0).is_err());
+    // A black frame: no ball, no robots, and none invented.
+    let black = vec![0; 640 * 480 * 2];
+    let f = FrameRef::new(PixelFormat::Yuyv, 640, 480, &black).expect("frame");
+    let det = vision.process(&f, 0.0, 0).expect("processed");
+    assert!(det.ball().is_none() && det.robots().is_empty());
+}
