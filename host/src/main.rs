@@ -29,6 +29,10 @@ enum Command {
         /// Length of each of the two halves, s of sim time.
         #[arg(long, default_value_t = 60.0)]
         half_s: f64,
+        /// What our brain sees: the simulator's detections, or its rendered camera pixels
+        /// through our vision.
+        #[arg(long, value_enum, default_value_t = Seeing::Detections)]
+        vision: Seeing,
     },
     /// Run one scenario file headless and print its summary.
     Scenario {
@@ -40,6 +44,9 @@ enum Command {
         /// Print the summary as one line of JSON.
         #[arg(long)]
         json: bool,
+        /// What our brain sees.
+        #[arg(long, value_enum, default_value_t = Seeing::Detections)]
+        vision: Seeing,
     },
     /// The thinnest closed loop: one robot drives to the ball through camera, brain (eq. 1),
     /// proto frames, radio and the real firmware core.
@@ -50,12 +57,31 @@ enum Command {
     },
 }
 
+/// What our brain sees on the simulator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Seeing {
+    /// The camera model's detections (noise, misses, latency).
+    Detections,
+    /// Rendered camera frames through our vision (CMVision pipeline, calibrated camera).
+    Pixels,
+}
+
 fn main() -> Result<()> {
     let cli = Cli::parse();
-    let default = Command::Play { seed: 0, opponent: "chaser".into(), robots: 5, half_s: 60.0 };
+    let default = Command::Play {
+        seed: 0,
+        opponent: "chaser".into(),
+        robots: 5,
+        half_s: 60.0,
+        vision: Seeing::Detections,
+    };
     match cli.command.unwrap_or(default) {
-        Command::Play { seed, opponent, robots, half_s } => play::play(seed, &opponent, robots, half_s),
-        Command::Scenario { file, seed, json } => play::scenario(&file, seed, json),
+        Command::Play { seed, opponent, robots, half_s, vision } => {
+            play::play(seed, &opponent, robots, half_s, vision == Seeing::Pixels)
+        }
+        Command::Scenario { file, seed, json, vision } => {
+            play::scenario(&file, seed, json, vision == Seeing::Pixels)
+        }
         Command::Chase { seed } => play::chase(seed),
     }
 }
@@ -68,7 +94,7 @@ mod play {
     use host::{BrainConfig, demo, sim_run, sim_run::SimLoop, summary::Summary};
     use sim::{Opponent, Scenario, SimConfig};
 
-    pub fn play(seed: u64, opponent: &str, robots: u8, half_s: f64) -> Result<()> {
+    pub fn play(seed: u64, opponent: &str, robots: u8, half_s: f64, pixels: bool) -> Result<()> {
         let Some(kind) = Opponent::from_name(opponent) else {
             bail!("--opponent {opponent}: expected idle, chaser or wall")
         };
@@ -88,6 +114,9 @@ mod play {
         let mut lp = SimLoop::new(config, &demo::match_setup(robots), BrainConfig::default())
             .with_opponent(kind)
             .with_referee(rules);
+        if pixels {
+            lp = lp.with_pixel_vision(sim::render::RenderConfig::default());
+        }
         let mut printed = 0;
         while !lp.finished() {
             lp.run_until(lp.sim.time() + 1.0);
@@ -119,13 +148,16 @@ mod play {
         Ok(())
     }
 
-    pub fn scenario(file: &Path, seed: Option<u64>, json: bool) -> Result<()> {
+    pub fn scenario(file: &Path, seed: Option<u64>, json: bool, pixels: bool) -> Result<()> {
         let mut s = Scenario::load(file).map_err(anyhow::Error::msg).context("scenario refused")?;
         if let Some(seed) = seed {
             s.config.seed = seed;
         }
         let started = Instant::now();
         let mut lp = SimLoop::from_scenario(&s, BrainConfig::default());
+        if pixels {
+            lp = lp.with_pixel_vision(sim::render::RenderConfig::default());
+        }
         lp.run_until(s.duration_s);
         let summary = Summary::of(&lp, started.elapsed().as_secs_f64());
         if json {
@@ -188,10 +220,10 @@ mod play {
 
     const NO_SIM: &str = "this build has no simulator: rebuild with the `sim` feature";
 
-    pub fn play(_: u64, _: &str, _: u8, _: f64) -> Result<()> {
+    pub fn play(_: u64, _: &str, _: u8, _: f64, _: bool) -> Result<()> {
         bail!(NO_SIM)
     }
-    pub fn scenario(_: &Path, _: Option<u64>, _: bool) -> Result<()> {
+    pub fn scenario(_: &Path, _: Option<u64>, _: bool, _: bool) -> Result<()> {
         bail!(NO_SIM)
     }
     pub fn chase(_: u64) -> Result<()> {

@@ -8,7 +8,30 @@ use sim::{
     TaskSpec,
 };
 
-use crate::{Brain, BrainConfig, brain::Task, io::radio::CommandPacker, world::Vec2};
+use crate::{
+    Brain, BrainConfig,
+    brain::Task,
+    io::{
+        camera::{FrameSource, SourceError},
+        radio::CommandPacker,
+    },
+    vision::{ColorCalibration, OwnedFrame, PixelFormat, Vision, VisionConfig, lut::SIM_CALIBRATION},
+    world::Vec2,
+};
+
+/// The simulator's rendered frames as a camera source: the frame that reached the host during
+/// the last step, if any.
+impl FrameSource for Sim {
+    fn next_frame(&mut self) -> Result<Option<OwnedFrame>, SourceError> {
+        Ok(self.take_rendered().map(|f| OwnedFrame {
+            format: PixelFormat::Yuyv,
+            width: f.width,
+            height: f.height,
+            data: f.yuyv,
+            t_capture_s: f.t_capture_s,
+        }))
+    }
+}
 
 /// What happened in a run, in the order it happened.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +61,7 @@ pub struct SimLoop {
     opponent: Option<OpponentTeam>,
     packer: CommandPacker,
     team: TeamColor,
+    vision: Option<Vision>,
     goals: [u32; 2],
     ball_in_goal: bool,
     arrived: Vec<u8>,
@@ -59,6 +83,7 @@ impl SimLoop {
             opponent: None,
             packer: CommandPacker::new(config.team as u8),
             team: config.team,
+            vision: None,
             goals: [0, 0],
             ball_in_goal: false,
             arrived: Vec::new(),
@@ -82,6 +107,33 @@ impl SimLoop {
         self.events.push(Event::Game(kickoff));
         self.referee = Some(r);
         self
+    }
+
+    /// Our brain sees through the pixel pipeline: the simulator renders camera frames through
+    /// `render`'s camera and our vision turns them into detections (the opponent team still
+    /// plays on the simulator's detections).
+    pub fn with_pixel_vision(mut self, render: sim::render::RenderConfig) -> Self {
+        let field = self.sim.config().field;
+        let render = sim::render::RenderConfig { patterned_team: self.team, ..render };
+        self.sim.enable_rendering(sim::render::Renderer::new(render, &field));
+        // The built-in calibration matches the renderer's palette, so this cannot fail.
+        let colors = ColorCalibration::parse(SIM_CALIBRATION).ok();
+        let config = VisionConfig { our_team: self.team, ..VisionConfig::default() };
+        self.vision = colors.and_then(|c| Vision::new(config, &c, render.camera).ok());
+        self
+    }
+
+    /// The frame our brain takes this step: the simulator's detections, or, when seeing through
+    /// pixels, what our vision makes of the rendered frame that arrived.
+    fn our_frame(
+        &mut self,
+        detections: Option<proto::msg::DetectionFrame>,
+    ) -> Option<proto::msg::DetectionFrame> {
+        let Some(vision) = &mut self.vision else { return detections };
+        let frame = self.sim.next_frame().ok().flatten()?;
+        let f = frame.as_ref().ok()?;
+        let n = self.frames as u32;
+        vision.process(&f, frame.t_capture_s, n).ok()
     }
 
     /// A loop set up as a scenario says.
@@ -131,21 +183,22 @@ impl SimLoop {
     /// One physics step; when a camera frame arrives, one tick of each team and one radio
     /// frame each; then the referee.
     pub fn step(&mut self) {
-        if let Some(frame) = self.sim.step() {
+        let detections = self.sim.step();
+        if let Some(ours) = self.our_frame(detections) {
             self.brain.set_attack_sign(self.attack_sign(self.team));
-            let commands = self.brain.tick(&frame);
+            let commands = self.brain.tick(&ours);
             let packed = self.packer.pack(&commands);
             self.rejected_commands += packed.rejected.len() as u64;
             self.sim.send_radio(self.team, &packed.bytes);
-            if let Some(opp) = &mut self.opponent {
-                let sign = match &self.referee {
-                    Some(r) => r.attack_sign(opp.team()),
-                    None => -1.0,
-                };
-                let bytes = opp.tick(&frame, sign);
-                self.sim.send_radio(opp.team(), &bytes);
-            }
             self.frames += 1;
+        }
+        if let (Some(frame), Some(opp)) = (detections, &mut self.opponent) {
+            let sign = match &self.referee {
+                Some(r) => r.attack_sign(opp.team()),
+                None => -1.0,
+            };
+            let bytes = opp.tick(&frame, sign);
+            self.sim.send_radio(opp.team(), &bytes);
         }
         let t = self.sim.time();
         self.events.extend(self.sim.take_events().into_iter().map(Event::Field));

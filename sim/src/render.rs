@@ -11,7 +11,7 @@ use proto::msg::TeamColor;
 use rand::RngExt;
 use rand_pcg::Pcg64;
 
-use crate::{BallState, Field, RobotState};
+use crate::{BallState, Field, RobotState, SimConfig};
 
 /// How frames are rendered.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,13 +96,13 @@ impl Renderer {
             })
             .collect();
         let mut background = vec![0; w * h * 2];
-        for i in 0..w * h {
+        for (i, &k) in light.iter().enumerate() {
             let px = Vec2::new((i % w) as f32 + 0.5, (i / w) as f32 + 0.5);
             let on_field = cam
                 .unproject(px, 0.0)
                 .is_some_and(|p| field.contains(p.x, p.y) || field.goal_side(p.x, p.y).is_some());
             let rgb = if on_field { CARPET_RGB } else { WHITE_RGB };
-            put(&mut background, w, i % w, i / w, to_yuv(rgb, light[i]));
+            put(&mut background, w, i % w, i / w, to_yuv(rgb, k));
         }
         Self { config, light, background }
     }
@@ -147,16 +147,17 @@ impl Renderer {
     }
 
     /// A frame of the ball and the robots (true states), exposed at `t_s`.
+    /// Sizes come from `config` (ball radius, robot size and height).
     pub fn render(
         &self,
         ball: &BallState,
-        ball_radius: f32,
         robots: &[RobotState],
-        robot_half_size: f32,
-        robot_height: f32,
+        config: &SimConfig,
         t_s: f64,
         rng: &mut Pcg64,
     ) -> RenderedFrame {
+        let (ball_radius, robot_half_size, robot_height) =
+            (config.ball.radius, config.robot.half_size, config.robot.height);
         let mut buf = self.background.clone();
         let b = Vec2::new(ball.x, ball.y);
         let r2 = ball_radius * ball_radius;

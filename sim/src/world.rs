@@ -340,17 +340,8 @@ impl Sim {
         if self.camera.exposes_at(now) {
             if let Some(r) = &self.renderer {
                 let robots: Vec<RobotState> = self.robots().collect();
-                let c = &self.config;
-                let frame = r.render(
-                    &self.ball(),
-                    c.ball.radius,
-                    &robots,
-                    c.robot.half_size,
-                    c.robot.height,
-                    now,
-                    &mut self.rng,
-                );
-                self.rendered.push_back((now + c.camera.latency_s, frame));
+                let frame = r.render(&self.ball(), &robots, &self.config, now, &mut self.rng);
+                self.rendered.push_back((now + self.config.camera.latency_s, frame));
             }
             let truth = self.truth_frame();
             self.camera.expose(truth, now, &mut self.rng);

@@ -105,3 +105,21 @@ fn a_frame_of_the_wrong_size_is_refused() {
     let det = vision.process(&f, 0.0, 0).expect("processed");
     assert!(det.ball().is_none() && det.robots().is_empty());
 }
+
+#[test]
+fn the_brain_plays_through_the_pixel_pipeline() {
+    // The thin loop again, but our brain sees only rendered pixels through our vision.
+    let setup = host::demo::default_setup();
+    let mut lp = host::sim_run::SimLoop::new(SimConfig::default(), &setup, host::BrainConfig::default())
+        .with_pixel_vision(RenderConfig::default());
+    let mut reached = None;
+    while lp.sim.time() < 4.0 && reached.is_none() {
+        lp.step();
+        let (r, b) = (lp.sim.robot(TeamColor::Yellow, 0).expect("robot"), lp.sim.ball());
+        if (r.x - b.x).hypot(r.y - b.y) < 0.075 + 0.0214 + 0.01 {
+            reached = Some(lp.sim.time());
+        }
+    }
+    assert!(lp.frames > 60, "vision gave the brain {} frames", lp.frames);
+    assert!(reached.is_some(), "did not reach the ball through the pixel pipeline");
+}

@@ -64,7 +64,7 @@ impl<'a> FrameRef<'a> {
     /// # Errors
     /// The data is not exactly that size, or a YUYV width is odd.
     pub fn new(format: PixelFormat, width: u32, height: u32, data: &'a [u8]) -> Result<Self, FrameError> {
-        if format == PixelFormat::Yuyv && width % 2 != 0 {
+        if format == PixelFormat::Yuyv && !width.is_multiple_of(2) {
             return Err(FrameError::OddWidth(width));
         }
         let expected = width as usize * height as usize * format.bytes_per_pixel();
