@@ -220,3 +220,41 @@ mod tests {
         assert!(e.0.contains("k1"), "{e}");
     }
 }
+
+/// A file of known field points and the pixels where they are seen (TOML: `[[point]]` tables
+/// with `field = [x, y, z]` in m and `pixel = [u, v]` in px).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointsFile {
+    point: Vec<PointSpec>,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointSpec {
+    field: [f32; 3],
+    pixel: [f32; 2],
+}
+
+/// Reads a file of known points for [`fit`].
+///
+/// # Errors
+/// The file cannot be read or parsed, or a value is not finite.
+pub fn load_points(path: &std::path::Path) -> Result<Vec<(Vec3, Vec2)>, CalibrationError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CalibrationError(format!("cannot read points {}: {e}", path.display())))?;
+    let f: PointsFile =
+        toml::from_str(&text).map_err(|e| CalibrationError(format!("{}: {e}", path.display())))?;
+    f.point
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let (w, px) = (Vec3::from(p.field), Vec2::from(p.pixel));
+            if w.is_finite() && px.is_finite() {
+                Ok((w, px))
+            } else {
+                Err(CalibrationError(format!("{}: point[{i}] is not finite", path.display())))
+            }
+        })
+        .collect()
+}

@@ -22,8 +22,20 @@ fn scene() -> Setup {
     let mut robots = Vec::new();
     for id in 0..5u8 {
         let f = f32::from(id);
-        robots.push(RobotSetup { team: TeamColor::Yellow, id, x: -1.1 + 0.5 * f, y: 0.4 - 0.1 * f, heading: 0.7 * f });
-        robots.push(RobotSetup { team: TeamColor::Blue, id, x: -1.0 + 0.5 * f, y: -0.45 + 0.05 * f, heading: -0.5 * f });
+        robots.push(RobotSetup {
+            team: TeamColor::Yellow,
+            id,
+            x: -1.1 + 0.5 * f,
+            y: 0.4 - 0.1 * f,
+            heading: 0.7 * f,
+        });
+        robots.push(RobotSetup {
+            team: TeamColor::Blue,
+            id,
+            x: -1.0 + 0.5 * f,
+            y: -0.45 + 0.05 * f,
+            heading: -0.5 * f,
+        });
     }
     Setup { ball_xy: (0.15, 0.05), ball_velocity: (0.3, 0.2), robots }
 }

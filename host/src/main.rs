@@ -48,6 +48,17 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Seeing::Detections)]
         vision: Seeing,
     },
+    /// Fit a camera calibration to known field points and the pixels where they are seen.
+    Calibrate {
+        /// The points (TOML: `[[point]]` tables with `field = [x, y, z]`, `pixel = [u, v]`).
+        points: PathBuf,
+        /// A first guess (a calibration file); default: 3 m above the centre, looking down.
+        #[arg(long)]
+        initial: Option<PathBuf>,
+        /// Where to write the fitted calibration; default: print it.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// The thinnest closed loop: one robot drives to the ball through camera, brain (eq. 1),
     /// proto frames, radio and the real firmware core.
     Chase {
@@ -83,7 +94,37 @@ fn main() -> Result<()> {
             play::scenario(&file, seed, json, vision == Seeing::Pixels)
         }
         Command::Chase { seed } => play::chase(seed),
+        Command::Calibrate { points, initial, out } => calibrate(&points, initial.as_deref(), out.as_deref()),
     }
+}
+
+fn calibrate(
+    points: &std::path::Path,
+    initial: Option<&std::path::Path>,
+    out: Option<&std::path::Path>,
+) -> Result<()> {
+    use anyhow::Context;
+    let pts = camera::load_points(points).map_err(anyhow::Error::msg)?;
+    let init = match initial {
+        Some(p) => camera::Camera::load(p).map_err(anyhow::Error::msg)?,
+        None => camera::Camera::overhead_default(),
+    };
+    let (cam, report) = camera::fit(&init, &pts).map_err(anyhow::Error::msg).context("calibration failed")?;
+    eprintln!(
+        "fitted to {} points: rms {:.3} px, max {:.3} px, {} iterations{}",
+        pts.len(),
+        report.rms_px,
+        report.max_px,
+        report.iterations,
+        if report.height_held { " (all points at one height: camera height held at the guess)" } else { "" }
+    );
+    match out {
+        Some(path) => {
+            std::fs::write(path, cam.to_toml()).with_context(|| format!("cannot write {}", path.display()))?
+        }
+        None => print!("{}", cam.to_toml()),
+    }
+    Ok(())
 }
 
 #[cfg(feature = "sim")]

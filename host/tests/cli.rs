@@ -61,3 +61,17 @@ fn play_refuses_an_unknown_opponent() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("rusher"));
 }
+
+#[test]
+fn calibrate_fits_the_example_points() {
+    let points = format!("{}/config/calibration-points-example.toml", env!("CARGO_MANIFEST_DIR"));
+    let out = cmunited(&["calibrate", &points]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let cam = camera::Camera::parse(&String::from_utf8_lossy(&out.stdout)).expect("a calibration file");
+    let truth = camera::Camera::overhead_default();
+    assert!((cam.fx - truth.fx).abs() < 1.0 && (cam.position[2] - truth.position[2]).abs() < 0.01, "{cam:?}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("rms"));
+    let out = cmunited(&["calibrate", "/no/points.toml"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/points.toml"));
+}
