@@ -123,3 +123,43 @@ fn the_brain_plays_through_the_pixel_pipeline() {
     assert!(lp.frames > 60, "vision gave the brain {} frames", lp.frames);
     assert!(reached.is_some(), "did not reach the ball through the pixel pipeline");
 }
+
+/// YUYV to packed RGB (BT.601), as a camera that delivers RGB would.
+fn to_rgb(yuyv: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(yuyv.len() / 2 * 3);
+    for q in yuyv.chunks_exact(4) {
+        let (u, v) = (f32::from(q[1]) - 128.0, f32::from(q[3]) - 128.0);
+        for y in [q[0], q[2]] {
+            let y = f32::from(y);
+            for c in [y + 1.402 * v, y - 0.344 * u - 0.714 * v, y + 1.772 * u] {
+                out.push(c.round().clamp(0.0, 255.0) as u8);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn rgb_frames_give_the_same_detections() {
+    let mut sim = Sim::new(SimConfig::default(), &scene());
+    let camera = Camera::overhead_default();
+    sim.enable_rendering(Renderer::new(
+        RenderConfig { camera, ..RenderConfig::default() },
+        &sim.config().field,
+    ));
+    let frame = first_rendered(&mut sim);
+    let colors = ColorCalibration::parse(SIM_CALIBRATION).expect("calibration");
+    let mut vision = Vision::new(VisionConfig::default(), &colors, camera).expect("vision");
+    let yuyv = FrameRef::new(PixelFormat::Yuyv, frame.width, frame.height, &frame.yuyv).expect("frame");
+    let a = vision.process(&yuyv, 0.0, 0).expect("yuyv");
+    let rgb_bytes = to_rgb(&frame.yuyv);
+    let rgb = FrameRef::new(PixelFormat::Rgb24, frame.width, frame.height, &rgb_bytes).expect("frame");
+    let b = vision.process(&rgb, 0.0, 0).expect("rgb");
+    let (ba, bb) = (a.ball().expect("ball"), b.ball().expect("ball in rgb"));
+    assert!((ba.x_m - bb.x_m).hypot(ba.y_m - bb.y_m) < 0.005);
+    assert_eq!(a.robots().len(), b.robots().len());
+    for (ra, rb) in a.robots().iter().zip(b.robots()) {
+        assert_eq!((ra.team, ra.id, ra.id_known), (rb.team, rb.id, rb.id_known));
+        assert!((ra.x_m - rb.x_m).hypot(ra.y_m - rb.y_m) < 0.005);
+    }
+}
