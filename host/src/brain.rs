@@ -7,8 +7,13 @@
 use proto::msg::{DetectionFrame, TeamColor};
 
 use crate::{
-    control::diff_drive,
-    world::{Vec2, WorldConfig, WorldModel},
+    control::{
+        avoidance::Obstacle,
+        diff_drive::WheelSpeeds,
+        interception::intercept,
+        motion::{self, Facing, Goal, MotionConfig, Pose},
+    },
+    world::{RobotBelief, Vec2, WorldConfig, WorldModel},
 };
 
 /// One robot's command for this tick, in host units.
@@ -27,7 +32,7 @@ pub struct WheelCommand {
 /// What one of our robots is doing. Targets are in the brain's frame (we attack +x).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Task {
-    /// Drive at the ball (the default).
+    /// Drive at the ball (the default): intercept it wherever it goes.
     ChaseBall,
     /// Drive to a pose: position (m) and heading (rad).
     Goto {
@@ -36,7 +41,7 @@ pub enum Task {
         /// Target heading, rad.
         heading: f32,
     },
-    /// Intercept the ball.
+    /// Intercept the ball (section 2.3).
     Intercept,
     /// Get behind the ball and kick it towards `target`.
     Shoot {
@@ -47,50 +52,58 @@ pub enum Task {
     Stop,
 }
 
+/// Something the brain did with a task that the caller should know.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Note {
+    /// A goto target outside the field or inside an obstacle was moved to the nearest
+    /// reachable point.
+    TargetAdjusted {
+        /// Our robot.
+        id: u8,
+        /// The target asked for, m (brain frame).
+        requested: Vec2,
+        /// The target used, m.
+        used: Vec2,
+    },
+    /// A task with non-finite numbers was refused; the robot stops.
+    TaskRefused {
+        /// Our robot.
+        id: u8,
+    },
+}
+
 /// The brain's configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BrainConfig {
     /// Our team colour.
     pub team: TeamColor,
-    /// Top speed v of equation (1), m/s.
-    pub max_speed_m_s: f32,
-    /// Within this distance of its target a robot slows down linearly, m.
-    pub slow_down_distance_m: f32,
-    /// The slowest approach speed, as a fraction of `max_speed_m_s`.
-    pub min_speed_fraction: f32,
+    /// The motion controller.
+    pub motion: MotionConfig,
     /// Half the side of our robots' square body, m.
     pub robot_half_size_m: f32,
-    /// Half the distance between the wheels, m.
-    pub half_track_m: f32,
     /// Ball radius, m.
     pub ball_radius_m: f32,
     /// The filters and latencies of the world model.
     pub world: WorldConfig,
-    /// A goto is reached within this distance, m.
-    pub arrive_distance_m: f32,
-    /// A goto's heading is reached within this angle, rad.
-    pub arrive_heading_rad: f32,
-    /// Turn rate gain when turning on the spot, 1/s.
-    pub turn_gain: f32,
-    /// A shot is taken when the robot faces within this angle of the target line, rad.
+    /// A shot is taken when the robot faces within this angle of the aim, rad.
     pub shoot_alignment_rad: f32,
+    /// How far ahead interception searches, s.
+    pub intercept_horizon_s: f32,
+    /// Step of the interception search, s.
+    pub intercept_step_s: f32,
 }
 
 impl Default for BrainConfig {
     fn default() -> Self {
         Self {
             team: TeamColor::Yellow,
-            max_speed_m_s: 1.2,
-            slow_down_distance_m: 0.3,
-            min_speed_fraction: 0.3,
+            motion: MotionConfig::default(),
             robot_half_size_m: 0.075,
-            half_track_m: 0.065,
             ball_radius_m: 0.02135,
             world: WorldConfig::default(),
-            arrive_distance_m: 0.02,
-            arrive_heading_rad: 10f32.to_radians(),
-            turn_gain: 4.0,
-            shoot_alignment_rad: 15f32.to_radians(),
+            shoot_alignment_rad: 12f32.to_radians(),
+            intercept_horizon_s: 3.0,
+            intercept_step_s: 0.02,
         }
     }
 }
@@ -102,6 +115,13 @@ pub struct Brain {
     world: WorldModel,
     tasks: Vec<(u8, Task)>,
     attack_sign: f32,
+    last: Vec<(u8, WheelSpeeds)>,
+    last_now_s: Option<f64>,
+    notes: Vec<Note>,
+    /// This tick's predicted ball trajectory (computed once, shared by every robot).
+    trajectory: Option<crate::filter::ball::Trajectory>,
+    /// The interception time t* each robot chose on its last tick, s from then.
+    t_star: Vec<(u8, f32)>,
 }
 
 impl Default for Brain {
@@ -113,7 +133,17 @@ impl Default for Brain {
 impl Brain {
     /// A brain with `config`, an empty world model, every robot chasing the ball, attacking +x.
     pub fn new(config: BrainConfig) -> Self {
-        Self { config, world: WorldModel::new(config.world), tasks: Vec::new(), attack_sign: 1.0 }
+        Self {
+            config,
+            world: WorldModel::new(config.world),
+            tasks: Vec::new(),
+            attack_sign: 1.0,
+            last: Vec::new(),
+            last_now_s: None,
+            notes: Vec::new(),
+            trajectory: None,
+            t_star: Vec::new(),
+        }
     }
 
     /// The configuration.
@@ -149,73 +179,203 @@ impl Brain {
         self.tasks.iter().find(|t| t.0 == id).map_or(Task::ChaseBall, |t| t.1)
     }
 
+    /// The interception time t* robot `id` chose on its last tick (s from that tick), if it
+    /// is intercepting.
+    pub fn t_star(&self, id: u8) -> Option<f32> {
+        self.t_star.iter().find(|e| e.0 == id).map(|e| e.1)
+    }
+
+    /// What the brain had to say since the last call.
+    pub fn take_notes(&mut self) -> Vec<Note> {
+        core::mem::take(&mut self.notes)
+    }
+
+    /// Half the field's extent, m.
+    fn half_extent(&self) -> Vec2 {
+        let w = self.config.world.ball.walls;
+        Vec2::new(w.half_length, w.half_width)
+    }
+
     /// One tick: takes a camera frame and returns a command for each of our robots seen.
     pub fn tick(&mut self, frame: &DetectionFrame) -> Vec<WheelCommand> {
         self.world.update(frame, self.config.team, self.attack_sign);
+        let now = self.world.now_s;
+        let dt = self.last_now_s.map_or(1.0 / 60.0, |t| (now - t).clamp(0.0, 0.2)) as f32;
+        self.last_now_s = Some(now);
+        self.trajectory = self.world.ball_trajectory(f64::from(self.config.intercept_horizon_s), 0.01);
         let robots = self.world.ours.clone();
-        let commands: Vec<WheelCommand> =
-            robots.iter().map(|r| self.command(r.id, r.position, r.heading)).collect();
+        let mut commands = Vec::with_capacity(robots.len());
+        for r in &robots {
+            let (wanted, kick) = self.command(r);
+            let last =
+                self.last.iter().find(|l| l.0 == r.id).map_or(WheelSpeeds { left: 0.0, right: 0.0 }, |l| l.1);
+            let w = motion::limit(&self.config.motion, wanted, last, dt);
+            match self.last.iter_mut().find(|l| l.0 == r.id) {
+                Some(l) => l.1 = w,
+                None => self.last.push((r.id, w)),
+            }
+            commands.push(WheelCommand { robot_id: r.id, left_m_s: w.left, right_m_s: w.right, kick });
+        }
         self.world.record_commands(commands.iter().map(|c| (c.robot_id, c.left_m_s, c.right_m_s)));
         commands
     }
 
-    fn command(&self, id: u8, p: Vec2, heading: f32) -> WheelCommand {
-        let ball = self.world.ball;
-        match (self.task(id), ball) {
-            (Task::Stop, _) | (Task::ChaseBall | Task::Intercept | Task::Shoot { .. }, None) => stop(id),
-            (Task::Goto { target, heading: h }, _) => self.goto(id, p, heading, target, h),
-            (Task::ChaseBall | Task::Intercept, Some(b)) => self.drive_to(id, p, heading, b),
-            (Task::Shoot { target }, Some(b)) => self.shoot(id, p, heading, b, target),
+    /// Every robot but `id`, as obstacles.
+    fn obstacles(&self, id: u8) -> Vec<Obstacle> {
+        let m = &self.config.motion;
+        let radius = 2.0 * m.robot_radius_m + m.obstacle_clearance_m;
+        self.world
+            .ours
+            .iter()
+            .filter(|o| o.id != id)
+            .map(|o| o.position)
+            .chain(self.world.theirs.iter().copied())
+            .map(|centre| Obstacle { centre, radius })
+            .collect()
+    }
+
+    /// The nearest point to `target` that a robot can stand on: inside the walls, outside
+    /// every obstacle.
+    fn reachable(&self, target: Vec2, obstacles: &[Obstacle]) -> Vec2 {
+        let half = self.half_extent() - Vec2::splat(self.config.robot_half_size_m + 0.01);
+        let mut t = target.clamp(-half, half);
+        for o in obstacles {
+            let d = t - o.centre;
+            if d.length() < o.radius {
+                let dir = if d.length() > 1e-6 { d / d.length() } else { Vec2::X };
+                t = (o.centre + dir * o.radius).clamp(-half, half);
+            }
+        }
+        t
+    }
+
+    fn command(&mut self, r: &RobotBelief) -> (WheelSpeeds, Option<f32>) {
+        let still = (WheelSpeeds { left: 0.0, right: 0.0 }, None);
+        let pose = Pose { position: r.position, heading: r.heading };
+        let obstacles = self.obstacles(r.id);
+        let m = self.config.motion;
+        let half = self.half_extent();
+        let go = |goal: Goal, obstacles: &[Obstacle]| motion::drive(&m, pose, &goal, obstacles, half).wheels;
+        match self.task(r.id) {
+            Task::Stop => still,
+            Task::Goto { target, heading } => {
+                if !(target.is_finite() && heading.is_finite()) {
+                    self.notes.push(Note::TaskRefused { id: r.id });
+                    self.set_task(r.id, Task::Stop);
+                    return still;
+                }
+                let used = self.reachable(target, &obstacles);
+                if used != target {
+                    self.notes.push(Note::TargetAdjusted { id: r.id, requested: target, used });
+                    self.set_task(r.id, Task::Goto { target: used, heading });
+                }
+                (
+                    go(
+                        Goal {
+                            target: used,
+                            heading: Some(heading),
+                            arrive_in_s: None,
+                            facing: Facing::Either,
+                        },
+                        &obstacles,
+                    ),
+                    None,
+                )
+            }
+            Task::ChaseBall | Task::Intercept => match self.interception(pose) {
+                Some(goal) => {
+                    if let Some(t) = goal.arrive_in_s {
+                        match self.t_star.iter_mut().find(|e| e.0 == r.id) {
+                            Some(e) => e.1 = t,
+                            None => self.t_star.push((r.id, t)),
+                        }
+                    }
+                    (go(goal, &obstacles), None)
+                }
+                None => still,
+            },
+            Task::Shoot { target } => {
+                if !target.is_finite() {
+                    self.notes.push(Note::TaskRefused { id: r.id });
+                    self.set_task(r.id, Task::Stop);
+                    return still;
+                }
+                match self.world.ball {
+                    Some(ball) => self.shoot(pose, ball, target, obstacles),
+                    None => still,
+                }
+            }
         }
     }
 
-    fn drive_to(&self, id: u8, from: Vec2, heading: f32, to: Vec2) -> WheelCommand {
+    /// Section 2.3: where and when to meet the ball, and the goal that gets there then.
+    fn interception(&self, pose: Pose) -> Option<Goal> {
         let c = &self.config;
-        let d = to - from;
-        let theta = d.y.atan2(d.x);
-        let slow = (d.length() / c.slow_down_distance_m).clamp(c.min_speed_fraction, 1.0);
-        let w = diff_drive::wheel_speeds(theta, heading, c.max_speed_m_s * slow);
-        WheelCommand { robot_id: id, left_m_s: w.left, right_m_s: w.right, kick: None }
+        let traj = self.trajectory.as_ref()?;
+        let m = c.motion;
+        // Meeting the ball means the robot's body touches it, so aim short of its centre.
+        let reach = c.robot_half_size_m + c.ball_radius_m;
+        let t_hat = |p: Vec2| {
+            let to = p - pose.position;
+            let d = to.length();
+            let short = if d > reach { p - to / d * reach } else { pose.position };
+            motion::time_to(&m, pose, short, None, Facing::Either)
+        };
+        Some(match intercept(traj, c.intercept_horizon_s, c.intercept_step_s, t_hat) {
+            Some(i) => {
+                Goal { target: i.point, heading: None, arrive_in_s: Some(i.t_star), facing: Facing::Either }
+            }
+            // Out of reach within the horizon: go to where the ball will come to rest.
+            None => Goal {
+                target: traj.samples().last().map_or(pose.position, |s| s.position),
+                heading: None,
+                arrive_in_s: None,
+                facing: Facing::Either,
+            },
+        })
     }
 
-    fn goto(&self, id: u8, p: Vec2, heading: f32, target: Vec2, target_heading: f32) -> WheelCommand {
+    /// Get behind the ball on the line from `target` through it, then drive through the ball,
+    /// kicking when it is on the kicker (the kicker face leads: section 4's preferred side).
+    fn shoot(
+        &self,
+        pose: Pose,
+        ball: Vec2,
+        target: Vec2,
+        mut obstacles: Vec<Obstacle>,
+    ) -> (WheelSpeeds, Option<f32>) {
         let c = &self.config;
-        if (target - p).length() > c.arrive_distance_m {
-            return self.drive_to(id, p, heading, target);
-        }
-        let e = wrap(target_heading - heading);
-        if e.abs() <= c.arrive_heading_rad / 2.0 {
-            return stop(id);
-        }
-        // On the spot: wheels opposite, at the turn rate the error asks for.
-        let v = (c.turn_gain * e * c.half_track_m).clamp(-c.max_speed_m_s, c.max_speed_m_s);
-        WheelCommand { robot_id: id, left_m_s: -v, right_m_s: v, kick: None }
-    }
-
-    fn shoot(&self, id: u8, p: Vec2, heading: f32, ball: Vec2, target: Vec2) -> WheelCommand {
-        let c = &self.config;
-        let aim = (target - ball).normalize_or_zero();
+        let m = c.motion;
+        let aim = (target - ball).normalize_or(Vec2::X);
+        let aim_angle = aim.y.atan2(aim.x);
         let contact = c.robot_half_size_m + c.ball_radius_m;
-        let behind = ball - aim * (contact + 0.05);
-        let facing = Vec2::new(heading.cos(), heading.sin());
-        let to_ball = ball - p;
+        let facing = Vec2::new(pose.heading.cos(), pose.heading.sin());
+        let to_ball = ball - pose.position;
+        let along = to_ball.dot(aim);
+        let lateral = (to_ball - aim * along).length();
         let lined_up = facing.dot(aim) > c.shoot_alignment_rad.cos()
-            && to_ball.dot(aim) > 0.0
-            && (to_ball - aim * to_ball.dot(aim)).length() < c.robot_half_size_m * 0.6;
+            && along > 0.0
+            && lateral < 0.5 * c.robot_half_size_m;
+        let half = self.half_extent();
         if !lined_up {
-            return self.drive_to(id, p, heading, behind);
+            // Coming from the wrong side, the ball itself is an obstacle to go round.
+            if along < contact + 0.03 {
+                obstacles.push(Obstacle { centre: ball, radius: contact + 0.03 });
+            }
+            let behind = ball - aim * (contact + 0.04);
+            let goal =
+                Goal { target: behind, heading: Some(aim_angle), arrive_in_s: None, facing: Facing::Forward };
+            return (motion::drive(&m, pose, &goal, &obstacles, half).wheels, None);
         }
-        // Lined up behind the ball: drive through it, kicking once it is on the kicker.
-        let mut cmd = self.drive_to(id, p, heading, ball + aim * 0.1);
-        if to_ball.dot(facing) <= contact + 0.02 {
-            cmd.kick = Some(1.0);
-        }
-        cmd
+        let goal = Goal {
+            target: ball + aim * 0.3,
+            heading: Some(aim_angle),
+            arrive_in_s: Some(0.25),
+            facing: Facing::Forward,
+        };
+        let kick = (along <= contact + 0.02).then_some(1.0);
+        (motion::drive(&m, pose, &goal, &[], half).wheels, kick)
     }
-}
-
-fn stop(robot_id: u8) -> WheelCommand {
-    WheelCommand { robot_id, left_m_s: 0.0, right_m_s: 0.0, kick: None }
 }
 
 /// Normalises an angle to (-π, π].

@@ -33,6 +33,11 @@ impl FrameSource for Sim {
     }
 }
 
+/// A goto counts as arrived within this distance of its target, m.
+pub const ARRIVED_WITHIN_M: f32 = 0.02;
+/// … and this angle of its heading, rad (10°).
+pub const ARRIVED_WITHIN_RAD: f32 = 10.0 * core::f32::consts::PI / 180.0;
+
 /// What happened in a run, in the order it happened.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Event {
@@ -40,7 +45,10 @@ pub enum Event {
     Field(SimEvent),
     /// Called by the referee, or a goal seen in a scenario without one.
     Game(GameEvent),
-    /// A goto task's pose was reached (within the brain's arrive tolerances).
+    /// Something the brain reports about a task (a target moved to a reachable one, a task
+    /// refused).
+    Brain(crate::brain::Note),
+    /// A goto task's pose was reached (within [`ARRIVED_WITHIN_M`] and [`ARRIVED_WITHIN_RAD`]).
     Arrived {
         /// Our robot.
         id: u8,
@@ -187,6 +195,7 @@ impl SimLoop {
         if let Some(ours) = self.our_frame(detections) {
             self.brain.set_attack_sign(self.attack_sign(self.team));
             let commands = self.brain.tick(&ours);
+            self.events.extend(self.brain.take_notes().into_iter().map(Event::Brain));
             let packed = self.packer.pack(&commands);
             self.rejected_commands += packed.rejected.len() as u64;
             self.sim.send_radio(self.team, &packed.bytes);
@@ -232,7 +241,6 @@ impl SimLoop {
     }
 
     fn watch_arrivals(&mut self, t: f64) {
-        let c = *self.brain.config();
         let sign = self.attack_sign(self.team);
         for (id, task) in self.brain.tasks().to_vec() {
             let Task::Goto { target, heading } = task else { continue };
@@ -242,8 +250,8 @@ impl SimLoop {
             let Some(r) = self.sim.robot(self.team, id) else { continue };
             let p = Vec2::new(r.x, r.y) * sign;
             let h = crate::brain::wrap(r.heading + if sign < 0.0 { core::f32::consts::PI } else { 0.0 });
-            if (p - target).length() <= c.arrive_distance_m
-                && crate::brain::wrap(h - heading).abs() <= c.arrive_heading_rad
+            if (p - target).length() <= ARRIVED_WITHIN_M
+                && crate::brain::wrap(h - heading).abs() <= ARRIVED_WITHIN_RAD
             {
                 self.arrived.push(id);
                 self.events.push(Event::Arrived { id, t });

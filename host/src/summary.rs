@@ -5,7 +5,10 @@ use proto::msg::TeamColor;
 use serde::Serialize;
 use sim::{GameEvent, SimEvent};
 
-use crate::sim_run::{Event, SimLoop};
+use crate::{
+    brain::Note,
+    sim_run::{Event, SimLoop},
+};
 
 /// A team colour as it is written: `"yellow"` or `"blue"`.
 fn color(t: TeamColor) -> &'static str {
@@ -27,6 +30,10 @@ pub enum EventOut {
     Kick { team: &'static str, robot: u8, t: f64 },
     /// A goto task arrived.
     Arrived { robot: u8, t: f64 },
+    /// A goto target outside the field or in an obstacle was moved (field frame, m).
+    TargetAdjusted { robot: u8, requested: [f32; 2], used: [f32; 2] },
+    /// A task with non-finite numbers was refused; the robot stopped.
+    TaskRefused { robot: u8 },
     /// Kickoff positions.
     Kickoff { t: f64 },
     /// Stuck ball restarted on a free-ball spot.
@@ -39,9 +46,16 @@ pub enum EventOut {
     FullTime { t: f64 },
 }
 
-impl From<&Event> for EventOut {
-    fn from(e: &Event) -> Self {
+impl EventOut {
+    /// `e` as written, with brain-frame positions turned to the field frame by `sign`.
+    fn new(e: &Event, sign: f32) -> Self {
         match *e {
+            Event::Brain(Note::TargetAdjusted { id, requested, used }) => Self::TargetAdjusted {
+                robot: id,
+                requested: (requested * sign).to_array(),
+                used: (used * sign).to_array(),
+            },
+            Event::Brain(Note::TaskRefused { id }) => Self::TaskRefused { robot: id },
             Event::Field(SimEvent::Touch { team, id, t }) => Self::Touch { team: color(team), robot: id, t },
             Event::Field(SimEvent::Kick { team, id, t }) => Self::Kick { team: color(team), robot: id, t },
             Event::Arrived { id, t } => Self::Arrived { robot: id, t },
@@ -116,7 +130,11 @@ impl Summary {
             sim_time_s: lp.sim.time(),
             wall_time_s,
             score: ScoreOut { yellow, blue },
-            events: lp.events.iter().map(EventOut::from).collect(),
+            events: lp
+                .events
+                .iter()
+                .map(|e| EventOut::new(e, lp.attack_sign(lp.brain.config().team)))
+                .collect(),
             ball: BallOut { x: b.x, y: b.y, vx: b.vx, vy: b.vy },
             robots: lp
                 .sim

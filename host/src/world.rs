@@ -153,6 +153,16 @@ impl WorldModel {
         })
     }
 
+    /// The ball's predicted trajectory from now, in the brain's frame: `horizon_s` ahead in
+    /// steps of `step_s` (`None` when unseen).
+    pub fn ball_trajectory(&self, horizon_s: f64, step_s: f64) -> Option<crate::filter::ball::Trajectory> {
+        let f = self.ball_filter.as_ref()?;
+        if !f.is_seen(self.now_s) {
+            return None;
+        }
+        f.trajectory(self.now_s, horizon_s, step_s).map(|t| t.mirrored(self.sign))
+    }
+
     /// The ball filter (in the field frame).
     pub fn ball_filter(&self) -> Option<&BallFilter> {
         self.ball_filter.as_ref()

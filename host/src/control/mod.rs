@@ -1,3 +1,8 @@
-//! Motion control of the paper's section 2.
+//! Motion control of the paper's section 2, a module per idea.
 
+pub mod avoidance;
 pub mod diff_drive;
+pub mod interception;
+pub mod motion;
+pub mod target_pose;
+pub mod time_estimate;

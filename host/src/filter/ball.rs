@@ -203,6 +203,16 @@ impl Trajectory {
     pub fn samples(&self) -> &[BallState] {
         &self.samples
     }
+
+    /// The trajectory with positions and velocities multiplied by `sign` (the brain's frame
+    /// when we attack -x).
+    pub fn mirrored(mut self, sign: f32) -> Self {
+        for s in &mut self.samples {
+            s.position *= sign;
+            s.velocity *= sign;
+        }
+        self
+    }
 }
 
 /// Rolls `s` forward to `t_s`: constant deceleration, reflections off the walls (not in the

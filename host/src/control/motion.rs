@@ -1,0 +1,264 @@
+//! The motion controller of section 2: one tick of driving a robot to a goal — a pose, or a
+//! point to reach by a time — around obstacles, within the robot's limits, with the time
+//! estimate T̂ the strategy leans on.
+
+use super::{
+    avoidance::{Obstacle, avoid},
+    diff_drive::WheelSpeeds,
+    target_pose::target_direction,
+    time_estimate::{Features, TimeEstimate},
+};
+use crate::{brain::wrap, world::Vec2};
+
+/// Which faces the robot may lead with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Facing {
+    /// The kicker face only (tasks that kick: the kicker must meet the ball, section 4).
+    Forward,
+    /// Either: backwards when that is clearly faster.
+    Either,
+}
+
+/// Where to go.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Goal {
+    /// Target point, m.
+    pub target: Vec2,
+    /// Heading to face there, rad (`None`: any).
+    pub heading: Option<f32>,
+    /// Arrive this long from now, s (interception); `None`: as fast as allowed, stopping there.
+    pub arrive_in_s: Option<f32>,
+    /// Which faces may lead.
+    pub facing: Facing,
+}
+
+/// Limits and gains of the controller; all named configuration values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionConfig {
+    /// Top wheel speed, m/s (the wheels' no-load speed is 2 m/s; this leaves headroom).
+    pub max_speed_m_s: f32,
+    /// Most a wheel's commanded speed may change per second, m/s².
+    pub max_accel_m_s2: f32,
+    /// Deceleration planned for stopping on a target, m/s².
+    pub stop_decel_m_s2: f32,
+    /// Slowest approach speed, m/s.
+    pub min_speed_m_s: f32,
+    /// Clearance c of section 2.1, m.
+    pub clearance_c_m: f32,
+    /// Extra room kept round obstacles beyond contact, m.
+    pub obstacle_clearance_m: f32,
+    /// Radius round a robot's centre that contains its body, m (15 cm square: 10.6 cm).
+    pub robot_radius_m: f32,
+    /// Kept this far inside the walls, m.
+    pub wall_margin_m: f32,
+    /// A position is reached within this distance, m.
+    pub arrive_distance_m: f32,
+    /// A heading is reached within this angle, rad.
+    pub arrive_heading_rad: f32,
+    /// Turn-on-the-spot gain, 1/s.
+    pub turn_gain: f32,
+    /// Half the distance between the wheels, m.
+    pub half_track_m: f32,
+    /// Backwards is taken only when it saves at least this much turning, rad.
+    pub backward_margin_rad: f32,
+    /// The time estimate.
+    pub time_estimate: TimeEstimate,
+}
+
+impl Default for MotionConfig {
+    fn default() -> Self {
+        Self {
+            max_speed_m_s: 1.5,
+            max_accel_m_s2: 4.0,
+            stop_decel_m_s2: 1.5,
+            min_speed_m_s: 0.08,
+            clearance_c_m: 0.12,
+            obstacle_clearance_m: 0.03,
+            robot_radius_m: 0.106,
+            wall_margin_m: 0.09,
+            arrive_distance_m: 0.012,
+            arrive_heading_rad: 5f32.to_radians(),
+            turn_gain: 5.0,
+            half_track_m: 0.065,
+            backward_margin_rad: 0.35,
+            time_estimate: TimeEstimate::default(),
+        }
+    }
+}
+
+/// One robot's pose and wheel speeds as the controller needs them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// Position, m.
+    pub position: Vec2,
+    /// Heading, rad.
+    pub heading: f32,
+}
+
+/// The controller's output for one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drive {
+    /// Wheel speeds, m/s.
+    pub wheels: WheelSpeeds,
+    /// T̂ to the goal, s.
+    pub t_hat: f32,
+    /// Whether the goal is reached (position and, if any, heading).
+    pub arrived: bool,
+}
+
+/// The features of T̂ for going from `pose` to `goal` (leading with the better face).
+pub fn features(
+    cfg: &MotionConfig,
+    pose: Pose,
+    target: Vec2,
+    heading: Option<f32>,
+    facing: Facing,
+) -> Features {
+    let (theta, d, alpha) = match heading {
+        Some(h) => target_direction(pose.position, target, h, cfg.clearance_c_m),
+        None => {
+            let to = target - pose.position;
+            (to.y.atan2(to.x), to.length(), 0.0)
+        }
+    };
+    let delta = wrap(theta - pose.heading);
+    let delta =
+        if facing == Facing::Either { delta.abs().min(core::f32::consts::PI - delta.abs()) } else { delta };
+    Features { d, alpha: alpha.abs(), delta: delta.abs() }
+}
+
+/// T̂ from `pose` to `goal`, s.
+pub fn time_to(cfg: &MotionConfig, pose: Pose, target: Vec2, heading: Option<f32>, facing: Facing) -> f32 {
+    cfg.time_estimate.estimate(features(cfg, pose, target, heading, facing))
+}
+
+/// Equation (1) (see [`super::diff_drive`]) for the kicker face only: where cos Δ < 0 the
+/// equation would back into the target; leading with the front, the robot turns to it on the
+/// spot instead.
+fn forward_only(delta: f32, v: f32) -> WheelSpeeds {
+    let (s, c) = delta.sin_cos();
+    let t = if c > 0.0 { c * c } else { 0.0 };
+    let r = if c > 0.0 { s * s * s.signum() } else { s.signum() };
+    WheelSpeeds { left: v * (t - r), right: v * (t + r) }
+}
+
+/// One tick of the controller for a robot at `pose` going to `goal`, keeping clear of
+/// `obstacles` and inside walls at `±half_extent`.
+///
+/// Leading with the back is leading with the front of the same robot turned round, with its
+/// wheels swapped and reversed; with [`Facing::Either`] the controller takes whichever T̂ says
+/// is clearly faster.
+pub fn drive(
+    cfg: &MotionConfig,
+    pose: Pose,
+    goal: &Goal,
+    obstacles: &[Obstacle],
+    half_extent: Vec2,
+) -> Drive {
+    let pi = core::f32::consts::PI;
+    let turned = Pose { heading: wrap(pose.heading + pi), ..pose };
+    let turned_goal = Goal { heading: goal.heading.map(|h| wrap(h + pi)), ..*goal };
+    let forward = time_to(cfg, pose, goal.target, goal.heading, Facing::Forward);
+    let backward = time_to(cfg, turned, goal.target, turned_goal.heading, Facing::Forward);
+    let margin = cfg.time_estimate.coefficients[3] * cfg.backward_margin_rad;
+    if goal.facing == Facing::Either && backward + margin < forward {
+        let d = drive_forward(cfg, turned, &turned_goal, obstacles, half_extent);
+        let w = WheelSpeeds { left: -d.wheels.right, right: -d.wheels.left };
+        return Drive { wheels: w, t_hat: backward, ..d };
+    }
+    Drive { t_hat: forward, ..drive_forward(cfg, pose, goal, obstacles, half_extent) }
+}
+
+/// The controller leading with the kicker face: equation (1) with the target direction of
+/// section 2.1 and the avoidance of section 2.2, a target behind turned to on the spot.
+fn drive_forward(
+    cfg: &MotionConfig,
+    pose: Pose,
+    goal: &Goal,
+    obstacles: &[Obstacle],
+    half_extent: Vec2,
+) -> Drive {
+    let p = pose.position;
+    let to = goal.target - p;
+    let d = to.length();
+    let t_hat = time_to(cfg, pose, goal.target, goal.heading, Facing::Forward);
+    let still = WheelSpeeds { left: 0.0, right: 0.0 };
+    if d <= cfg.arrive_distance_m {
+        let Some(h) = goal.heading else { return Drive { wheels: still, t_hat, arrived: true } };
+        let e = wrap(h - pose.heading);
+        if e.abs() <= cfg.arrive_heading_rad {
+            return Drive { wheels: still, t_hat, arrived: true };
+        }
+        // On the spot, wheels opposite, the turn rate the error asks for.
+        let v = (cfg.turn_gain * e * cfg.half_track_m).clamp(-cfg.max_speed_m_s, cfg.max_speed_m_s);
+        let v = v.signum() * v.abs().max(0.03);
+        return Drive { wheels: WheelSpeeds { left: -v, right: v }, t_hat, arrived: false };
+    }
+    let theta = match goal.heading {
+        Some(h) => target_direction(p, goal.target, h, cfg.clearance_c_m).0,
+        None => to.y.atan2(to.x),
+    };
+    let theta = avoid(p, theta, d, obstacles, half_extent, cfg.wall_margin_m);
+    let v = match goal.arrive_in_s {
+        Some(t) if t > 1e-3 => (d / t).clamp(cfg.min_speed_m_s, cfg.max_speed_m_s),
+        Some(_) => cfg.max_speed_m_s,
+        None => (2.0 * cfg.stop_decel_m_s2 * d).sqrt().clamp(cfg.min_speed_m_s, cfg.max_speed_m_s),
+    };
+    Drive { wheels: forward_only(wrap(theta - pose.heading), v), t_hat, arrived: false }
+}
+
+/// Limits a new wheel command to what the wheels can follow from `last` in `dt` seconds.
+pub fn limit(cfg: &MotionConfig, wanted: WheelSpeeds, last: WheelSpeeds, dt: f32) -> WheelSpeeds {
+    let step = cfg.max_accel_m_s2 * dt.max(0.0);
+    let one = |w: f32, l: f32| (l + (w - l).clamp(-step, step)).clamp(-cfg.max_speed_m_s, cfg.max_speed_m_s);
+    WheelSpeeds { left: one(wanted.left, last.left), right: one(wanted.right, last.right) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FIELD: Vec2 = Vec2::new(1.37, 0.76);
+
+    #[test]
+    fn a_target_behind_is_turned_to_by_a_kicker_and_backed_into_otherwise() {
+        let cfg = MotionConfig::default();
+        let pose = Pose { position: Vec2::ZERO, heading: 0.0 };
+        let goal =
+            Goal { target: Vec2::new(-1.0, 0.0), heading: None, arrive_in_s: None, facing: Facing::Forward };
+        let w = drive(&cfg, pose, &goal, &[], FIELD).wheels;
+        assert!(w.left * w.right < 0.0, "turns on the spot: {w:?}");
+        let goal = Goal { facing: Facing::Either, ..goal };
+        let w = drive(&cfg, pose, &goal, &[], FIELD).wheels;
+        assert!(w.left < 0.0 && w.right < 0.0, "backs: {w:?}");
+    }
+
+    #[test]
+    fn limits_hold() {
+        let cfg = MotionConfig::default();
+        let w = limit(
+            &cfg,
+            WheelSpeeds { left: 9.0, right: -9.0 },
+            WheelSpeeds { left: 0.0, right: 0.0 },
+            1.0 / 60.0,
+        );
+        assert!(
+            (w.left - cfg.max_accel_m_s2 / 60.0).abs() < 1e-6
+                && (w.right + cfg.max_accel_m_s2 / 60.0).abs() < 1e-6
+        );
+        let w =
+            limit(&cfg, WheelSpeeds { left: 9.0, right: 9.0 }, WheelSpeeds { left: 1.4, right: 1.4 }, 1.0);
+        assert!(w.left <= cfg.max_speed_m_s && w.right <= cfg.max_speed_m_s);
+    }
+
+    #[test]
+    fn arrived_needs_position_and_heading() {
+        let cfg = MotionConfig::default();
+        let pose = Pose { position: Vec2::new(0.005, 0.0), heading: 0.5 };
+        let goal = Goal { target: Vec2::ZERO, heading: Some(0.5), arrive_in_s: None, facing: Facing::Either };
+        assert!(drive(&cfg, pose, &goal, &[], FIELD).arrived);
+        let goal = Goal { heading: Some(1.5), ..goal };
+        let d = drive(&cfg, pose, &goal, &[], FIELD);
+        assert!(!d.arrived && d.wheels.right > 0.0 && d.wheels.left < 0.0, "turns left on the spot: {d:?}");
+    }
+}
