@@ -89,6 +89,8 @@ pub struct BrainConfig {
     pub shoot_alignment_rad: f32,
     /// How far ahead interception searches, s.
     pub intercept_horizon_s: f32,
+    /// Speed of the last approach to a lined-up shot, m/s.
+    pub shot_approach_m_s: f32,
     /// Step of the interception search, s.
     pub intercept_step_s: f32,
 }
@@ -101,8 +103,9 @@ impl Default for BrainConfig {
             robot_half_size_m: 0.075,
             ball_radius_m: 0.02135,
             world: WorldConfig::default(),
-            shoot_alignment_rad: 12f32.to_radians(),
+            shoot_alignment_rad: 8f32.to_radians(),
             intercept_horizon_s: 3.0,
+            shot_approach_m_s: 0.5,
             intercept_step_s: 0.02,
         }
     }
@@ -251,7 +254,8 @@ impl Brain {
 
     fn command(&mut self, r: &RobotBelief) -> (WheelSpeeds, Option<f32>) {
         let still = (WheelSpeeds { left: 0.0, right: 0.0 }, None);
-        let pose = Pose { position: r.position, heading: r.heading };
+        let reversing = self.last.iter().find(|l| l.0 == r.id).is_some_and(|l| l.1.left + l.1.right < 0.0);
+        let pose = Pose { position: r.position, heading: r.heading, reversing };
         let obstacles = self.obstacles(r.id);
         let m = self.config.motion;
         let half = self.half_extent();
@@ -337,6 +341,8 @@ impl Brain {
 
     /// Get behind the ball on the line from `target` through it, then drive through the ball,
     /// kicking when it is on the kicker (the kicker face leads: section 4's preferred side).
+    /// A ball so near a wall that no robot fits behind it on that line is first played off the
+    /// wall: the aim turns towards the field until the place behind the ball is reachable.
     fn shoot(
         &self,
         pose: Pose,
@@ -346,34 +352,52 @@ impl Brain {
     ) -> (WheelSpeeds, Option<f32>) {
         let c = &self.config;
         let m = c.motion;
-        let aim = (target - ball).normalize_or(Vec2::X);
-        let aim_angle = aim.y.atan2(aim.x);
         let contact = c.robot_half_size_m + c.ball_radius_m;
+        let standoff = contact + 0.04;
+        let half = self.half_extent();
+        let room = half - Vec2::splat(m.wall_margin_m);
+        let mut aim = (target - ball).normalize_or(Vec2::X);
+        for _ in 0..9 {
+            let behind = ball - aim * standoff;
+            if behind.x.abs() <= room.x && behind.y.abs() <= room.y {
+                break;
+            }
+            // Turn the aim 10° towards the field's long axis, away from the near long wall.
+            let a = aim.y.atan2(aim.x) - ball.y.signum() * 10f32.to_radians();
+            aim = Vec2::new(a.cos(), a.sin());
+        }
+        let aim_angle = aim.y.atan2(aim.x);
         let facing = Vec2::new(pose.heading.cos(), pose.heading.sin());
         let to_ball = ball - pose.position;
         let along = to_ball.dot(aim);
         let lateral = (to_ball - aim * along).length();
         let lined_up = facing.dot(aim) > c.shoot_alignment_rad.cos()
             && along > 0.0
-            && lateral < 0.5 * c.robot_half_size_m;
-        let half = self.half_extent();
+            && lateral < 0.3 * c.robot_half_size_m;
         if !lined_up {
             // Coming from the wrong side, the ball itself is an obstacle to go round.
-            if along < contact + 0.03 {
+            if along < standoff {
                 obstacles.push(Obstacle { centre: ball, radius: contact + 0.03 });
             }
-            let behind = ball - aim * (contact + 0.04);
-            let goal =
-                Goal { target: behind, heading: Some(aim_angle), arrive_in_s: None, facing: Facing::Forward };
+            let goal = Goal {
+                target: ball - aim * standoff,
+                heading: Some(aim_angle),
+                arrive_in_s: None,
+                facing: Facing::Forward,
+            };
             return (motion::drive(&m, pose, &goal, &obstacles, half).wheels, None);
         }
+        // Lined up: roll in at the shot speed and fire a little before contact, early enough
+        // for the latency of the radio and of the firmware's tick.
+        let speed = c.shot_approach_m_s;
         let goal = Goal {
             target: ball + aim * 0.3,
             heading: Some(aim_angle),
-            arrive_in_s: Some(0.25),
+            arrive_in_s: Some(0.3 / speed),
             facing: Facing::Forward,
         };
-        let kick = (along <= contact + 0.02).then_some(1.0);
+        let lead = 0.015 + speed * c.world.latency.command_latency_s as f32 * 2.0;
+        let kick = (along <= contact + lead).then_some(1.0);
         (motion::drive(&m, pose, &goal, &[], half).wheels, kick)
     }
 }

@@ -14,6 +14,8 @@ pub mod io;
 pub mod sim_run;
 #[cfg(feature = "sim")]
 pub mod summary;
+#[cfg(feature = "sim")]
+pub mod trials;
 pub mod vision;
 pub mod world;
 

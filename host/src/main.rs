@@ -59,6 +59,15 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Fit T̂'s coefficients (section 2.1) to goto runs on the simulator by least squares.
+    FitTime {
+        /// Random start and target pairs to run.
+        #[arg(long, default_value_t = 400)]
+        trials: u64,
+        /// Seed of the first trial.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// The thinnest closed loop: one robot drives to the ball through camera, brain (eq. 1),
     /// proto frames, radio and the real firmware core.
     Chase {
@@ -94,6 +103,7 @@ fn main() -> Result<()> {
             play::scenario(&file, seed, json, vision == Seeing::Pixels)
         }
         Command::Chase { seed } => play::chase(seed),
+        Command::FitTime { trials, seed } => play::fit_time(trials, seed),
         Command::Calibrate { points, initial, out } => calibrate(&points, initial.as_deref(), out.as_deref()),
     }
 }
@@ -220,6 +230,49 @@ mod play {
         Ok(())
     }
 
+    pub fn fit_time(trials: u64, seed: u64) -> Result<()> {
+        use host::control::time_estimate::{Features, TimeEstimate};
+        ensure!(trials >= 8, "--trials {trials}: at least 8");
+        let brain = BrainConfig::default();
+        let poses: Vec<(Features, f32)> = (0..trials)
+            .filter_map(|k| {
+                let o = host::trials::goto(seed + k, 0, brain);
+                o.arrived_s.map(|t| (o.features, t as f32))
+            })
+            .collect();
+        let reaches: Vec<(Features, f32)> = (0..trials)
+            .filter_map(|k| {
+                let o = host::trials::reach(seed + k, brain);
+                o.touched_s.map(|t| (o.features, t as f32))
+            })
+            .collect();
+        for (name, runs, current) in
+            [("pose", &poses, brain.motion.time_estimate), ("reach", &reaches, brain.motion.reach_estimate)]
+        {
+            ensure!(runs.len() >= 8, "only {} of {trials} {name} runs finished", runs.len());
+            let (fit_on, check_on) = runs.split_at(runs.len() / 2);
+            let fitted = TimeEstimate::fit(fit_on).map_err(anyhow::Error::msg)?;
+            let [c0, c1, c2, c3] = fitted.coefficients;
+            println!(
+                "{name}: {} of {trials} runs finished; fitted on {}, checked on {}",
+                runs.len(),
+                fit_on.len(),
+                check_on.len()
+            );
+            println!(
+                "  T-hat = {c0:.3} s + {c1:.3} s/m * d + {c2:.3} s/rad * |alpha| + {c3:.3} s/rad * |Delta|"
+            );
+            println!("  coefficients: [{c0:.3}, {c1:.3}, {c2:.3}, {c3:.3}]");
+            println!(
+                "  median relative error: {:.1} % on the fit half, {:.1} % held out (coefficients in use: {:.1} %)",
+                100.0 * fitted.median_relative_error(fit_on),
+                100.0 * fitted.median_relative_error(check_on),
+                100.0 * current.median_relative_error(check_on)
+            );
+        }
+        Ok(())
+    }
+
     pub fn chase(seed: u64) -> Result<()> {
         let setup = demo::default_setup();
         let config = SimConfig { seed, ..Default::default() };
@@ -268,6 +321,9 @@ mod play {
         bail!(NO_SIM)
     }
     pub fn chase(_: u64) -> Result<()> {
+        bail!(NO_SIM)
+    }
+    pub fn fit_time(_: u64, _: u64) -> Result<()> {
         bail!(NO_SIM)
     }
 }

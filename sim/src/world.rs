@@ -405,6 +405,14 @@ impl Sim {
         }
     }
 
+    /// Whether robot `id` of `team` is in contact with another robot.
+    pub fn robot_in_contact(&self, team: TeamColor, id: u8) -> bool {
+        let Some(me) = self.robots.iter().find(|r| r.team == team && r.id == id) else { return false };
+        self.robots.iter().filter(|o| o.collider != me.collider).any(|o| {
+            self.world.contact_pair(me.collider, o.collider).is_some_and(|p| p.has_any_active_contact())
+        })
+    }
+
     /// Runs until `t_s` (or for no step when already past it), discarding camera frames.
     pub fn run_until(&mut self, t_s: f64) {
         while self.time() + 1e-9 < t_s {

@@ -16,9 +16,12 @@ pub struct Obstacle {
 
 /// Turns direction `theta` (rad) from `p` so that the path up to `reach` (m) keeps out of
 /// every obstacle, and keeps the robot `wall_margin` (m) inside walls at `±half_length`,
-/// `±half_width`. A robot already inside an obstacle's radius heads straight out of it.
+/// `±half_width`. Of the two tangents it takes the one that turns least from `theta` and from
+/// the robot's `heading` together, so that a robot already swinging one way keeps to that
+/// side instead of dithering. A robot already inside an obstacle's radius heads out of it.
 pub fn avoid(
     p: Vec2,
+    heading: f32,
     theta: f32,
     reach: f32,
     obstacles: &[Obstacle],
@@ -53,9 +56,22 @@ pub fn avoid(
         let base = to.y.atan2(to.x);
         let half = (o.radius / to.length()).clamp(-1.0, 1.0).asin();
         let (left, right) = (wrap(base + half), wrap(base - half));
-        dir = if wrap(left - theta).abs() <= wrap(right - theta).abs() { left } else { right };
+        let cost = |t: f32| wrap(t - theta).abs() + 0.3 * wrap(t - heading).abs();
+        dir = if cost(left) <= cost(right) { left } else { right };
     }
     hold_off_walls(p, dir, half_extent, wall_margin)
+}
+
+/// Whether driving straight on along `heading` would take the robot into an obstacle's
+/// clearance within `lookahead` (m): then it must turn before it moves on.
+pub fn heading_blocked(p: Vec2, heading: f32, lookahead: f32, obstacles: &[Obstacle]) -> bool {
+    let u = Vec2::new(heading.cos(), heading.sin());
+    obstacles.iter().any(|o| {
+        let to = o.centre - p;
+        let along = to.dot(u);
+        let miss = (to - u * along).length();
+        along > 0.0 && miss < o.radius && along - (o.radius * o.radius - miss * miss).sqrt() < lookahead
+    })
 }
 
 /// Removes the part of the direction that runs into a wall the robot is within `margin` of.
@@ -79,23 +95,23 @@ mod tests {
     #[test]
     fn a_clear_path_is_left_alone() {
         let o = [Obstacle { centre: Vec2::new(0.5, 0.5), radius: 0.2 }];
-        assert_eq!(avoid(Vec2::ZERO, 0.0, 1.0, &o, FIELD, 0.1), 0.0);
+        assert_eq!(avoid(Vec2::ZERO, 0.0, 0.0, 1.0, &o, FIELD, 0.1), 0.0);
     }
 
     #[test]
     fn a_blocked_path_turns_tangent_on_the_nearer_side() {
         let o = [Obstacle { centre: Vec2::new(0.5, 0.05), radius: 0.2 }];
-        let d = avoid(Vec2::ZERO, 0.0, 1.0, &o, FIELD, 0.1);
+        let d = avoid(Vec2::ZERO, 0.0, 0.0, 1.0, &o, FIELD, 0.1);
         // The obstacle sits a little left of the line: pass it on the right.
         let expect = 0.05f32.atan2(0.5) - (0.2 / 0.5025f32).asin();
         assert!((d - expect).abs() < 1e-3, "{d} vs {expect}");
         // An obstacle beyond the target does not matter.
-        assert_eq!(avoid(Vec2::ZERO, 0.0, 0.2, &o, FIELD, 0.1), 0.0);
+        assert_eq!(avoid(Vec2::ZERO, 0.0, 0.0, 0.2, &o, FIELD, 0.1), 0.0);
     }
 
     #[test]
     fn walls_hold_the_direction_along_them() {
-        let d = avoid(Vec2::new(1.3, 0.0), 0.5, 1.0, &[], FIELD, 0.1);
+        let d = avoid(Vec2::new(1.3, 0.0), 0.5, 0.5, 1.0, &[], FIELD, 0.1);
         assert!((d - core::f32::consts::FRAC_PI_2).abs() < 1e-5, "{d}");
     }
 }

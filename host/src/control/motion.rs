@@ -3,7 +3,7 @@
 //! estimate T̂ the strategy leans on.
 
 use super::{
-    avoidance::{Obstacle, avoid},
+    avoidance::{Obstacle, avoid, heading_blocked},
     diff_drive::WheelSpeeds,
     target_pose::target_direction,
     time_estimate::{Features, TimeEstimate},
@@ -61,19 +61,21 @@ pub struct MotionConfig {
     pub half_track_m: f32,
     /// Backwards is taken only when it saves at least this much turning, rad.
     pub backward_margin_rad: f32,
-    /// The time estimate.
+    /// T̂ to a pose (stopping there with a heading).
     pub time_estimate: TimeEstimate,
+    /// T̂ to meet a point on the way (no heading, no stop): interception.
+    pub reach_estimate: TimeEstimate,
 }
 
 impl Default for MotionConfig {
     fn default() -> Self {
         Self {
             max_speed_m_s: 1.5,
-            max_accel_m_s2: 4.0,
+            max_accel_m_s2: 6.0,
             stop_decel_m_s2: 1.5,
             min_speed_m_s: 0.08,
             clearance_c_m: 0.12,
-            obstacle_clearance_m: 0.03,
+            obstacle_clearance_m: 0.10,
             robot_radius_m: 0.106,
             wall_margin_m: 0.09,
             arrive_distance_m: 0.012,
@@ -81,18 +83,22 @@ impl Default for MotionConfig {
             turn_gain: 5.0,
             half_track_m: 0.065,
             backward_margin_rad: 0.35,
-            time_estimate: TimeEstimate::default(),
+            time_estimate: TimeEstimate::POSE,
+            reach_estimate: TimeEstimate::REACH,
         }
     }
 }
 
-/// One robot's pose and wheel speeds as the controller needs them.
+/// One robot's pose as the controller needs it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
     /// Position, m.
     pub position: Vec2,
     /// Heading, rad.
     pub heading: f32,
+    /// Whether the robot was last commanded backwards (the controller keeps to the face it
+    /// leads with unless the other is better by a margin).
+    pub reversing: bool,
 }
 
 /// The controller's output for one tick.
@@ -127,9 +133,14 @@ pub fn features(
     Features { d, alpha: alpha.abs(), delta: delta.abs() }
 }
 
+/// The T̂ for a goal: to a pose with a heading, or to a point met on the way.
+pub fn estimate_for(cfg: &MotionConfig, heading: Option<f32>) -> &TimeEstimate {
+    if heading.is_some() { &cfg.time_estimate } else { &cfg.reach_estimate }
+}
+
 /// T̂ from `pose` to `goal`, s.
 pub fn time_to(cfg: &MotionConfig, pose: Pose, target: Vec2, heading: Option<f32>, facing: Facing) -> f32 {
-    cfg.time_estimate.estimate(features(cfg, pose, target, heading, facing))
+    estimate_for(cfg, heading).estimate(features(cfg, pose, target, heading, facing))
 }
 
 /// Equation (1) (see [`super::diff_drive`]) for the kicker face only: where cos Δ < 0 the
@@ -155,18 +166,39 @@ pub fn drive(
     obstacles: &[Obstacle],
     half_extent: Vec2,
 ) -> Drive {
-    let pi = core::f32::consts::PI;
-    let turned = Pose { heading: wrap(pose.heading + pi), ..pose };
-    let turned_goal = Goal { heading: goal.heading.map(|h| wrap(h + pi)), ..*goal };
-    let forward = time_to(cfg, pose, goal.target, goal.heading, Facing::Forward);
-    let backward = time_to(cfg, turned, goal.target, turned_goal.heading, Facing::Forward);
-    let margin = cfg.time_estimate.coefficients[3] * cfg.backward_margin_rad;
-    if goal.facing == Facing::Either && backward + margin < forward {
+    let (features, backwards) = chosen_features(cfg, pose, goal);
+    let t_hat = estimate_for(cfg, goal.heading).estimate(features);
+    if backwards {
+        let (turned, turned_goal) = turn_round(pose, goal);
         let d = drive_forward(cfg, turned, &turned_goal, obstacles, half_extent);
         let w = WheelSpeeds { left: -d.wheels.right, right: -d.wheels.left };
-        return Drive { wheels: w, t_hat: backward, ..d };
+        return Drive { wheels: w, t_hat, ..d };
     }
-    Drive { t_hat: forward, ..drive_forward(cfg, pose, goal, obstacles, half_extent) }
+    Drive { t_hat, ..drive_forward(cfg, pose, goal, obstacles, half_extent) }
+}
+
+/// The robot turned round (its back as its front) and the goal as that robot sees it.
+fn turn_round(pose: Pose, goal: &Goal) -> (Pose, Goal) {
+    let pi = core::f32::consts::PI;
+    (
+        Pose { heading: wrap(pose.heading + pi), reversing: !pose.reversing, ..pose },
+        Goal { heading: goal.heading.map(|h| wrap(h + pi)), ..*goal },
+    )
+}
+
+/// The features of T̂ for the face the controller will lead with, and whether that is the back.
+pub fn chosen_features(cfg: &MotionConfig, pose: Pose, goal: &Goal) -> (Features, bool) {
+    let forward = features(cfg, pose, goal.target, goal.heading, Facing::Forward);
+    if goal.facing == Facing::Forward {
+        return (forward, false);
+    }
+    let (turned, turned_goal) = turn_round(pose, goal);
+    let backward = features(cfg, turned, goal.target, turned_goal.heading, Facing::Forward);
+    let te = estimate_for(cfg, goal.heading);
+    let margin = te.coefficients[3] * cfg.backward_margin_rad;
+    let (f, b) = (te.estimate(forward), te.estimate(backward));
+    let back = if pose.reversing { b < f + margin } else { b + margin < f };
+    if back { (backward, true) } else { (forward, false) }
 }
 
 /// The controller leading with the kicker face: equation (1) with the target direction of
@@ -198,13 +230,21 @@ fn drive_forward(
         Some(h) => target_direction(p, goal.target, h, cfg.clearance_c_m).0,
         None => to.y.atan2(to.x),
     };
-    let theta = avoid(p, theta, d, obstacles, half_extent, cfg.wall_margin_m);
+    let theta = avoid(p, pose.heading, theta, d, obstacles, half_extent, cfg.wall_margin_m);
     let v = match goal.arrive_in_s {
         Some(t) if t > 1e-3 => (d / t).clamp(cfg.min_speed_m_s, cfg.max_speed_m_s),
         Some(_) => cfg.max_speed_m_s,
         None => (2.0 * cfg.stop_decel_m_s2 * d).sqrt().clamp(cfg.min_speed_m_s, cfg.max_speed_m_s),
     };
-    Drive { wheels: forward_only(wrap(theta - pose.heading), v), t_hat, arrived: false }
+    let delta = wrap(theta - pose.heading);
+    // Straight on would run into an obstacle: turn first (on the spot), then go.
+    let lookahead = 0.05 + 0.3 * v;
+    let delta = if delta.abs() > 0.3 && heading_blocked(p, pose.heading, lookahead, obstacles) {
+        core::f32::consts::FRAC_PI_2.copysign(delta)
+    } else {
+        delta
+    };
+    Drive { wheels: forward_only(delta, v), t_hat, arrived: false }
 }
 
 /// Limits a new wheel command to what the wheels can follow from `last` in `dt` seconds.
@@ -223,7 +263,7 @@ mod tests {
     #[test]
     fn a_target_behind_is_turned_to_by_a_kicker_and_backed_into_otherwise() {
         let cfg = MotionConfig::default();
-        let pose = Pose { position: Vec2::ZERO, heading: 0.0 };
+        let pose = Pose { position: Vec2::ZERO, heading: 0.0, reversing: false };
         let goal =
             Goal { target: Vec2::new(-1.0, 0.0), heading: None, arrive_in_s: None, facing: Facing::Forward };
         let w = drive(&cfg, pose, &goal, &[], FIELD).wheels;
@@ -254,7 +294,7 @@ mod tests {
     #[test]
     fn arrived_needs_position_and_heading() {
         let cfg = MotionConfig::default();
-        let pose = Pose { position: Vec2::new(0.005, 0.0), heading: 0.5 };
+        let pose = Pose { position: Vec2::new(0.005, 0.0), heading: 0.5, reversing: false };
         let goal = Goal { target: Vec2::ZERO, heading: Some(0.5), arrive_in_s: None, facing: Facing::Either };
         assert!(drive(&cfg, pose, &goal, &[], FIELD).arrived);
         let goal = Goal { heading: Some(1.5), ..goal };

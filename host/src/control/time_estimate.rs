@@ -24,14 +24,13 @@ pub struct TimeEstimate {
     pub coefficients: [f32; 4],
 }
 
-impl Default for TimeEstimate {
-    /// The fit of `cmunited fit-time --trials 400 --seed 1` (see host/README.md).
-    fn default() -> Self {
-        Self { coefficients: [0.29, 0.96, 0.17, 0.24] }
-    }
-}
-
 impl TimeEstimate {
+    /// T̂ to a target configuration (x*, y*, φ*), stopping there: the pose fit of
+    /// `cmunited fit-time --trials 400 --seed 1` (see host/README.md).
+    pub const POSE: Self = Self { coefficients: [0.756, 0.689, 0.301, 0.372] };
+    /// T̂ to meet a point without stopping (touching the ball): the reach fit of the same run.
+    pub const REACH: Self = Self { coefficients: [0.090, 0.646, 0.0, 0.474] };
+
     /// The estimate, s (never below zero).
     pub fn estimate(&self, f: Features) -> f32 {
         let [c0, c1, c2, c3] = self.coefficients;
@@ -76,6 +75,7 @@ mod tests {
     #[test]
     fn the_fit_recovers_a_linear_law() {
         let law = TimeEstimate { coefficients: [0.2, 1.1, 0.3, 0.15] };
+        assert!(TimeEstimate::POSE.estimate(Features { d: 1.0, alpha: 0.0, delta: 0.0 }) > 1.0);
         let samples: Vec<(Features, f32)> = (0..50)
             .map(|i| {
                 let f = Features {
