@@ -40,7 +40,7 @@ fn main() {
         100.0 * clean as f64 / o as f64
     );
 
-    let runs: Vec<_> = (0..n(500) * 3)
+    let runs: Vec<_> = (0..n(500) * 6)
         .map(|s| trials::intercept(20_000 + s, brain))
         .filter(|r| r.feasible)
         .take(n(500) as usize)

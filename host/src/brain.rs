@@ -233,7 +233,7 @@ impl Brain {
             .filter(|o| o.id != id)
             .map(|o| o.position)
             .chain(self.world.theirs.iter().copied())
-            .map(|centre| Obstacle { centre, radius })
+            .map(|centre| Obstacle { centre, radius, slow_near: true })
             .collect()
     }
 
@@ -319,12 +319,12 @@ impl Brain {
         let m = c.motion;
         // Meeting the ball means the robot's body touches it, so aim short of its centre.
         let reach = c.robot_half_size_m + c.ball_radius_m;
-        let t_hat = |p: Vec2| {
+        let short_of = |p: Vec2| {
             let to = p - pose.position;
             let d = to.length();
-            let short = if d > reach { p - to / d * reach } else { pose.position };
-            motion::time_to(&m, pose, short, None, Facing::Either)
+            if d > reach { p - to / d * reach } else { pose.position }
         };
+        let t_hat = |p: Vec2| motion::time_to(&m, pose, short_of(p), None, Facing::Either);
         Some(match intercept(traj, c.intercept_horizon_s, c.intercept_step_s, t_hat) {
             Some(i) => {
                 Goal { target: i.point, heading: None, arrive_in_s: Some(i.t_star), facing: Facing::Either }
@@ -377,7 +377,7 @@ impl Brain {
         if !lined_up {
             // Coming from the wrong side, the ball itself is an obstacle to go round.
             if along < standoff {
-                obstacles.push(Obstacle { centre: ball, radius: contact + 0.03 });
+                obstacles.push(Obstacle { centre: ball, radius: contact + 0.03, slow_near: false });
             }
             let goal = Goal {
                 target: ball - aim * standoff,

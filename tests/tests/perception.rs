@@ -69,16 +69,23 @@ fn robot_heading_accuracy_while_driving() {
             robots: vec![RobotSetup { team: TeamColor::Yellow, id: 0, x: -0.7, y: -0.3, heading: 2.0 }],
         };
         let mut lp = SimLoop::new(SimConfig { seed, ..SimConfig::default() }, &setup, BrainConfig::default());
+        // The true heading at every step, to compare a belief with the truth at its own time.
+        let mut truth: Vec<(f64, f32)> = Vec::new();
         while lp.sim.time() < 3.0 {
             let frames = lp.frames;
             lp.step();
+            truth.push((lp.sim.time(), lp.sim.robot(TeamColor::Yellow, 0).expect("robot").heading));
             if lp.frames == frames || lp.sim.time() < 0.3 {
                 continue;
             }
-            let truth = lp.sim.robot(TeamColor::Yellow, 0).expect("robot");
-            if let Some(r) = lp.brain.world().robot(0) {
-                errs.push(host::brain::wrap(r.heading - truth.heading).abs().to_degrees());
-            }
+            let w = lp.brain.world();
+            let Some(r) = w.robot(0) else { continue };
+            // Interpolated between the two steps around the belief's time.
+            let Some(i) = truth.iter().position(|s| s.0 >= w.now_s) else { continue };
+            let (a, b) = (truth[i.saturating_sub(1)], truth[i]);
+            let k = if b.0 > a.0 { ((w.now_s - a.0) / (b.0 - a.0)) as f32 } else { 0.0 };
+            let at = a.1 + host::brain::wrap(b.1 - a.1) * k;
+            errs.push(host::brain::wrap(r.heading - at).abs().to_degrees());
         }
     }
     let m = median(errs);

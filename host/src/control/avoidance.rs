@@ -12,6 +12,9 @@ pub struct Obstacle {
     pub centre: Vec2,
     /// Radius to keep the robot's centre out of (obstacle + robot + clearance), m.
     pub radius: f32,
+    /// Whether the robot slows down near it (robots, which it must not touch; not the ball,
+    /// which it only goes round).
+    pub slow_near: bool,
 }
 
 /// Turns direction `theta` (rad) from `p` so that the path up to `reach` (m) keeps out of
@@ -94,13 +97,13 @@ mod tests {
 
     #[test]
     fn a_clear_path_is_left_alone() {
-        let o = [Obstacle { centre: Vec2::new(0.5, 0.5), radius: 0.2 }];
+        let o = [Obstacle { centre: Vec2::new(0.5, 0.5), radius: 0.2, slow_near: true }];
         assert_eq!(avoid(Vec2::ZERO, 0.0, 0.0, 1.0, &o, FIELD, 0.1), 0.0);
     }
 
     #[test]
     fn a_blocked_path_turns_tangent_on_the_nearer_side() {
-        let o = [Obstacle { centre: Vec2::new(0.5, 0.05), radius: 0.2 }];
+        let o = [Obstacle { centre: Vec2::new(0.5, 0.05), radius: 0.2, slow_near: true }];
         let d = avoid(Vec2::ZERO, 0.0, 0.0, 1.0, &o, FIELD, 0.1);
         // The obstacle sits a little left of the line: pass it on the right.
         let expect = 0.05f32.atan2(0.5) - (0.2 / 0.5025f32).asin();

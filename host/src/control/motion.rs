@@ -47,6 +47,11 @@ pub struct MotionConfig {
     pub clearance_c_m: f32,
     /// Extra room kept round obstacles beyond contact, m.
     pub obstacle_clearance_m: f32,
+    /// Near an obstacle the speed is at most `near_obstacle_speed + near_obstacle_gain · gap`
+    /// (gap to its clearance, m): m/s …
+    pub near_obstacle_speed_m_s: f32,
+    /// … and 1/s.
+    pub near_obstacle_gain: f32,
     /// Radius round a robot's centre that contains its body, m (15 cm square: 10.6 cm).
     pub robot_radius_m: f32,
     /// Kept this far inside the walls, m.
@@ -76,6 +81,8 @@ impl Default for MotionConfig {
             min_speed_m_s: 0.08,
             clearance_c_m: 0.12,
             obstacle_clearance_m: 0.10,
+            near_obstacle_speed_m_s: 0.35,
+            near_obstacle_gain: 1.5,
             robot_radius_m: 0.106,
             wall_margin_m: 0.09,
             arrive_distance_m: 0.012,
@@ -236,6 +243,13 @@ fn drive_forward(
         Some(_) => cfg.max_speed_m_s,
         None => (2.0 * cfg.stop_decel_m_s2 * d).sqrt().clamp(cfg.min_speed_m_s, cfg.max_speed_m_s),
     };
+    // Slower near obstacles, so that there is time to turn round them.
+    let gap = obstacles
+        .iter()
+        .filter(|o| o.slow_near)
+        .map(|o| (o.centre - p).length() - o.radius)
+        .fold(f32::INFINITY, f32::min);
+    let v = v.min(cfg.near_obstacle_speed_m_s + cfg.near_obstacle_gain * gap.max(0.0));
     let delta = wrap(theta - pose.heading);
     // Straight on would run into an obstacle: turn first (on the spot), then go.
     let lookahead = 0.05 + 0.3 * v;
