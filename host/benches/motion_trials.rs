@@ -46,10 +46,10 @@ fn main() {
         .take(n(500) as usize)
         .collect();
     let touched = runs.iter().filter(|r| r.touched_s.is_some()).count();
-    let gaps: Vec<f64> = runs
-        .iter()
-        .filter_map(|r| Some(((f64::from(r.t_hat_s?) - r.touched_s?) / r.touched_s?).abs()))
-        .collect();
+    let signed: Vec<f64> =
+        runs.iter().filter_map(|r| Some((f64::from(r.t_hat_s?) - r.touched_s?) / r.touched_s?)).collect();
+    let gaps: Vec<f64> = signed.iter().map(|g| g.abs()).collect();
+    println!("intercept: median signed (T-hat - t) / t = {:.1} %", 100.0 * median(signed.clone()));
     println!(
         "intercept (feasible balls, 0.5-2 m/s): touched in {touched}/{} = {:.1} % (target 90 %); median |T-hat - t| / t = {:.1} % (target 15 %)",
         runs.len(),

@@ -341,8 +341,9 @@ impl Brain {
 
     /// Get behind the ball on the line from `target` through it, then drive through the ball,
     /// kicking when it is on the kicker (the kicker face leads: section 4's preferred side).
-    /// A ball so near a wall that no robot fits behind it on that line is first played off the
-    /// wall: the aim turns towards the field until the place behind the ball is reachable.
+    /// A ball so near a wall that no robot fits behind it on that line is first played along the
+    /// wall: the aim turns towards the wall's direction until the place behind the ball is
+    /// reachable.
     fn shoot(
         &self,
         pose: Pose,
@@ -355,15 +356,17 @@ impl Brain {
         let contact = c.robot_half_size_m + c.ball_radius_m;
         let standoff = contact + 0.04;
         let half = self.half_extent();
-        let room = half - Vec2::splat(m.wall_margin_m);
+        // Where a robot can stand and still move freely (a few centimetres inside the wall margin).
+        let room = half - Vec2::splat(m.wall_margin_m + 0.04);
         let mut aim = (target - ball).normalize_or(Vec2::X);
         for _ in 0..9 {
             let behind = ball - aim * standoff;
             if behind.x.abs() <= room.x && behind.y.abs() <= room.y {
                 break;
             }
-            // Turn the aim 10° towards the field's long axis, away from the near long wall.
-            let a = aim.y.atan2(aim.x) - ball.y.signum() * 10f32.to_radians();
+            // Turn the aim 10° towards running along the near long wall, which moves the place
+            // behind the ball away from that wall.
+            let a = aim.y.atan2(aim.x) + ball.y.signum() * 10f32.to_radians();
             aim = Vec2::new(a.cos(), a.sin());
         }
         let aim_angle = aim.y.atan2(aim.x);
@@ -374,6 +377,14 @@ impl Brain {
         let lined_up = facing.dot(aim) > c.shoot_alignment_rad.cos()
             && along > 0.0
             && lateral < 0.3 * c.robot_half_size_m;
+        let e = wrap(aim_angle - pose.heading);
+        if !lined_up && along > 0.0 && along < standoff + 0.03 && lateral < 0.5 * c.robot_half_size_m {
+            // Already behind the ball but not facing the aim: turn on the spot rather than go
+            // back round to the place behind it.
+            let v = (m.turn_gain * e * m.half_track_m).clamp(-m.max_speed_m_s, m.max_speed_m_s);
+            let v = v.signum() * v.abs().max(0.03);
+            return (WheelSpeeds { left: -v, right: v }, None);
+        }
         if !lined_up {
             // Coming from the wrong side, the ball itself is an obstacle to go round.
             if along < standoff {
@@ -396,7 +407,9 @@ impl Brain {
             arrive_in_s: Some(0.3 / speed),
             facing: Facing::Forward,
         };
-        let lead = 0.015 + speed * c.world.latency.command_latency_s as f32 * 2.0;
+        // The kicker pushes a ball within 1 cm of its face while the 10 ms pulse lasts; the
+        // command takes the radio latency to arrive, during which the robot closes the gap.
+        let lead = 0.005 + speed * c.world.latency.command_latency_s as f32;
         let kick = (along <= contact + lead).then_some(1.0);
         (motion::drive(&m, pose, &goal, &[], half).wheels, kick)
     }

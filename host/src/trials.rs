@@ -122,8 +122,8 @@ fn feasible(robot: Vec2, ball: Vec2, v: Vec2, decel: f32, reach: f32) -> bool {
         })
 }
 
-/// The ball filter's time to learn a rolling ball's velocity, s.
-const FILTER_SETTLE_S: f64 = 0.2;
+/// The ball filter's time to learn a rolling ball's velocity (18 frames), s.
+const FILTER_SETTLE_S: f64 = 0.3;
 
 /// A ball rolling at 0.5–2 m/s from a random place in a random direction; our robot from a
 /// random pose intercepts it; 4 s at most.
