@@ -1,0 +1,95 @@
+//! Motion control of section 2 on the simulator (its default noise and latency, the firmware in
+//! the loop): fewer seeded trials than the `motion_trials` bench, which measures the figures in
+//! host/README.md, with the same pass marks.
+
+use host::{BrainConfig, sim_run::Event, trials};
+use sim::Scenario;
+
+#[test]
+fn goto_arrives_within_2_cm_and_10_degrees() {
+    let n = 60;
+    let ok = (0..n).filter(|&s| trials::goto(s, 0, BrainConfig::default()).arrived_s.is_some()).count();
+    assert!(ok as f64 >= 0.98 * n as f64, "arrived in {ok}/{n}");
+}
+
+#[test]
+fn goto_never_touches_static_robots_on_the_way() {
+    let n = 60;
+    let runs: Vec<_> =
+        (0..n).map(|s| trials::goto(10_000 + s, 1 + (s % 3) as usize, BrainConfig::default())).collect();
+    let clean = runs.iter().filter(|o| !o.contact).count();
+    let arrived = runs.iter().filter(|o| o.arrived_s.is_some()).count();
+    assert!(clean as f64 >= 0.95 * n as f64, "no contact in {clean}/{n}");
+    assert!(arrived as f64 >= 0.8 * n as f64, "and still got there: {arrived}/{n}");
+}
+
+#[test]
+fn intercept_touches_rolling_balls_on_time() {
+    let runs: Vec<_> = (0..300)
+        .map(|s| trials::intercept(20_000 + s, BrainConfig::default()))
+        .filter(|r| r.feasible)
+        .take(60)
+        .collect();
+    assert!(runs.len() >= 50, "only {} feasible", runs.len());
+    let touched = runs.iter().filter(|r| r.touched_s.is_some()).count();
+    assert!(touched as f64 >= 0.9 * runs.len() as f64, "touched {touched}/{}", runs.len());
+    let mut gaps: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| Some(((f64::from(r.t_hat_s?) - r.touched_s?) / r.touched_s?).abs()))
+        .collect();
+    gaps.sort_by(f64::total_cmp);
+    let median = gaps[gaps.len() / 2];
+    assert!(median <= 0.15, "median |T-hat - t| / t = {median}");
+}
+
+#[test]
+fn shoot_scores_into_an_open_goal() {
+    let n = 40;
+    let goals = (0..n).filter(|&s| trials::shoot(30_000 + s, BrainConfig::default()).is_some()).count();
+    assert!(goals as f64 >= 0.9 * n as f64, "goals {goals}/{n}");
+}
+
+#[test]
+fn a_target_outside_the_field_is_moved_and_reported() {
+    let text = r#"
+duration_s = 5.0
+[ball]
+position = [0.0, -0.6]
+[[robots]]
+team = "yellow"
+id = 0
+pose = [-0.5, 0.0, 0.0]
+task = { goto = [0.5, 0.74, 90.0] }
+[[robots]]
+team = "blue"
+id = 0
+pose = [0.5, 0.2, 0.0]
+"#;
+    let s = Scenario::parse(text).expect("valid: the field check is the robot's, not the file's");
+    let mut lp = host::sim_run::SimLoop::from_scenario(&s, BrainConfig::default());
+    lp.run_until(s.duration_s);
+    let adjusted = lp.events.iter().find_map(|e| match e {
+        Event::Brain(host::brain::Note::TargetAdjusted { used, .. }) => Some(*used),
+        _ => None,
+    });
+    let used = adjusted.expect("the adjustment is reported");
+    assert!(used.y < 0.7625 - 0.075, "moved inside the field: {used}");
+    let json = host::summary::Summary::of(&lp, 0.0).to_json();
+    assert!(json.contains("\"type\":\"target_adjusted\""), "{json}");
+    // It then drives to the reachable pose instead.
+    let r = lp.sim.robot(proto::msg::TeamColor::Yellow, 0).expect("robot");
+    assert!((r.x - used.x).hypot(r.y - used.y) < 0.03, "{r:?} vs {used}");
+}
+
+#[test]
+fn non_finite_tasks_are_refused_and_never_become_wheel_commands() {
+    let setup = host::demo::default_setup();
+    let mut lp = host::sim_run::SimLoop::new(sim::SimConfig::default(), &setup, BrainConfig::default());
+    lp.brain
+        .set_task(0, host::brain::Task::Goto { target: host::world::Vec2::new(f32::NAN, 0.0), heading: 0.0 });
+    lp.run_until(1.0);
+    assert!(lp.events.iter().any(|e| matches!(e, Event::Brain(host::brain::Note::TaskRefused { id: 0 }))));
+    assert_eq!(lp.rejected_commands, 0, "nothing non-finite reached the packer");
+    let r = lp.sim.robot(proto::msg::TeamColor::Yellow, 0).expect("robot");
+    assert!((r.x + 0.8).abs() < 0.01 && (r.y + 0.2).abs() < 0.01, "the robot stayed put: {r:?}");
+}
