@@ -60,6 +60,18 @@ fn hardware_errors_are_reported() {
 
 type M = Motor<Pwm, Pin, Pin>;
 
+/// Checks that every mock of `robot` saw all its expected transactions.
+fn done(robot: Robot<M, M, Pin>) {
+    let (_, left, right, mut kicker) = robot.release();
+    for m in [left, right] {
+        let (mut pwm, mut a, mut b) = m.release();
+        pwm.done();
+        a.done();
+        b.done();
+    }
+    kicker.done();
+}
+
 /// A robot whose mocks expect: idle at power-up, driving (left forward, right reverse) with the
 /// kicker pulsing, kicker low after the pulse, and both motors braked by the failsafe.
 #[test]
@@ -112,14 +124,7 @@ fn robot_drives_kicks_and_fails_safe_on_the_pins() {
     }
     clock.set(102_000);
     robot.poll(&clock).expect("still braked");
-    let (_, left, right, mut kicker) = robot.release();
-    for m in [left, right] {
-        let (mut pwm, mut a, mut b) = m.release();
-        pwm.done();
-        a.done();
-        b.done();
-    }
-    kicker.done();
+    done(robot);
 }
 
 /// Slew steps and the recharge lockout as the hardware sees them: a slow slew writes the duty
@@ -173,12 +178,5 @@ fn slew_steps_and_kick_lockout_on_the_pins() {
     robot.poll(&clock).expect("fires again");
     clock.set(2_010_000);
     robot.poll(&clock).expect("second pulse over");
-    let (_, left, right, mut kicker) = robot.release();
-    for m in [left, right] {
-        let (mut pwm, mut a, mut b) = m.release();
-        pwm.done();
-        a.done();
-        b.done();
-    }
-    kicker.done();
+    done(robot);
 }

@@ -381,9 +381,7 @@ impl Brain {
         if !lined_up && along > 0.0 && along < standoff + 0.03 && lateral < 0.5 * c.robot_half_size_m {
             // Already behind the ball but not facing the aim: turn on the spot rather than go
             // back round to the place behind it.
-            let v = (m.turn_gain * e * m.half_track_m).clamp(-m.max_speed_m_s, m.max_speed_m_s);
-            let v = v.signum() * v.abs().max(0.03);
-            return (WheelSpeeds { left: -v, right: v }, None);
+            return (motion::turn_on_spot(&m, e), None);
         }
         if !lined_up {
             // Coming from the wrong side, the ball itself is an obstacle to go round.

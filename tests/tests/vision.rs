@@ -34,7 +34,8 @@ fn first_rendered(sim: &mut Sim) -> sim::render::RenderedFrame {
     panic!("no frame rendered")
 }
 
-fn run(camera: Camera) {
+/// The scene on the simulator, one frame rendered through `camera`, and a vision for it.
+fn rendered(camera: Camera) -> (Sim, sim::render::RenderedFrame, Vision) {
     let mut sim = Sim::new(SimConfig::default(), &scene());
     sim.enable_rendering(Renderer::new(
         RenderConfig { camera, ..RenderConfig::default() },
@@ -42,7 +43,12 @@ fn run(camera: Camera) {
     ));
     let frame = first_rendered(&mut sim);
     let colors = ColorCalibration::parse(SIM_CALIBRATION).expect("calibration");
-    let mut vision = Vision::new(VisionConfig::default(), &colors, camera).expect("vision");
+    let vision = Vision::new(VisionConfig::default(), &colors, camera).expect("vision");
+    (sim, frame, vision)
+}
+
+fn run(camera: Camera) {
+    let (sim, frame, mut vision) = rendered(camera);
     let f = FrameRef::new(PixelFormat::Yuyv, frame.width, frame.height, &frame.yuyv).expect("frame");
     let det = vision.process(&f, frame.t_capture_s, 0).expect("processed");
 
@@ -141,15 +147,7 @@ fn to_rgb(yuyv: &[u8]) -> Vec<u8> {
 
 #[test]
 fn rgb_frames_give_the_same_detections() {
-    let mut sim = Sim::new(SimConfig::default(), &scene());
-    let camera = Camera::overhead_default();
-    sim.enable_rendering(Renderer::new(
-        RenderConfig { camera, ..RenderConfig::default() },
-        &sim.config().field,
-    ));
-    let frame = first_rendered(&mut sim);
-    let colors = ColorCalibration::parse(SIM_CALIBRATION).expect("calibration");
-    let mut vision = Vision::new(VisionConfig::default(), &colors, camera).expect("vision");
+    let (_, frame, mut vision) = rendered(Camera::overhead_default());
     let yuyv = FrameRef::new(PixelFormat::Yuyv, frame.width, frame.height, &frame.yuyv).expect("frame");
     let a = vision.process(&yuyv, 0.0, 0).expect("yuyv");
     let rgb_bytes = to_rgb(&frame.yuyv);

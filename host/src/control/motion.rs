@@ -228,10 +228,7 @@ fn drive_forward(
         if e.abs() <= cfg.arrive_heading_rad {
             return Drive { wheels: still, t_hat, arrived: true };
         }
-        // On the spot, wheels opposite, the turn rate the error asks for.
-        let v = (cfg.turn_gain * e * cfg.half_track_m).clamp(-cfg.max_speed_m_s, cfg.max_speed_m_s);
-        let v = v.signum() * v.abs().max(0.03);
-        return Drive { wheels: WheelSpeeds { left: -v, right: v }, t_hat, arrived: false };
+        return Drive { wheels: turn_on_spot(cfg, e), t_hat, arrived: false };
     }
     let theta = match goal.heading {
         Some(h) => target_direction(p, goal.target, h, cfg.clearance_c_m).0,
@@ -259,6 +256,14 @@ fn drive_forward(
         delta
     };
     Drive { wheels: forward_only(delta, v), t_hat, arrived: false }
+}
+
+/// Turning on the spot towards a heading `error` rad away: wheels opposite, at the turn rate
+/// the error asks for (never so slow that stiction holds the wheels).
+pub fn turn_on_spot(cfg: &MotionConfig, error: f32) -> WheelSpeeds {
+    let v = (cfg.turn_gain * error * cfg.half_track_m).clamp(-cfg.max_speed_m_s, cfg.max_speed_m_s);
+    let v = v.signum() * v.abs().max(0.03);
+    WheelSpeeds { left: -v, right: v }
 }
 
 /// Limits a new wheel command to what the wheels can follow from `last` in `dt` seconds.
