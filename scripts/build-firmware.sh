@@ -33,6 +33,10 @@ echo "firmware core: built for $target"
 fail=0
 for board in qemu blackpill; do
   (cd firmware/boards && cargo_fw build --release -p "$board")
+  if [ "$FW_BUILD_STD" = 0 ]; then
+    # Lints need rustup's clippy, which goes with rustup's target (not the Debian route).
+    (cd firmware/boards && cargo clippy --release -p "$board" --target "$target" -- -D warnings)
+  fi
   for elf in firmware/boards/target/$target/release/$board firmware/boards/target/$target/release/$board-bench; do
     [ -f "$elf" ] || continue
     read -r flash ram < <(scripts/firmware-size.sh "$elf")

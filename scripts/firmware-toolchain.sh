@@ -28,7 +28,8 @@ log "firmware-toolchain: rustup cannot add $target here; using Debian's rustc-we
 dir="$root/.toolchain"
 mkdir -p "$dir/debs"
 pkgs=(rustc-web rust-web-src libllvm22 libstd-rust-web-1.96 libstd-rust-web-dev)
-if [ ! -f "$dir/root/.complete" ]; then
+# The marker records what was unpacked, so a changed package list unpacks afresh.
+if [ "$(cat "$dir/root/.complete" 2>/dev/null)" != "${pkgs[*]}" ]; then
   rm -rf "$dir/root" "$dir/debs" && mkdir -p "$dir/debs"
   command -v apt-get >/dev/null || { log "no apt-get: cannot fetch Debian's rustc-web"; exit 1; }
   [ -n "$(ls /var/lib/apt/lists/ 2>/dev/null | grep -i security)" ] || apt-get update -qq >&2
@@ -36,7 +37,7 @@ if [ ! -f "$dir/root/.complete" ]; then
   # which build scripts need.
   (cd "$dir/debs" && apt-get download -qq "${pkgs[@]}" >&2)
   for d in "$dir"/debs/*.deb; do dpkg -x "$d" "$dir/root"; done
-  touch "$dir/root/.complete"
+  echo "${pkgs[*]}" > "$dir/root/.complete"
 fi
 rustc="$dir/root/usr/bin/rustc"
 libdir="$dir/root/usr/lib/x86_64-linux-gnu"

@@ -11,7 +11,7 @@ pub const DUTY_SCALE: u16 = 10_000;
 pub struct DriveConfig {
     /// Wheel surface speed at full duty, mm/s; faster commands are clamped to it.
     pub top_speed_mm_s: u16,
-    /// Commands slower than this are taken as stop, mm/s.
+    /// Commands at or below this speed are taken as stop, mm/s.
     pub deadband_mm_s: u16,
     /// Duty just above the deadband, /10 000: below it the motor does not overcome stiction.
     pub min_duty: u16,
@@ -132,11 +132,13 @@ impl WheelDrive {
             goal = 0; // ramp down before turning the other way
         } else if self.duty == 0
             && let Some((sign, since)) = self.stopped
-            && target != 0
-            && target.signum() != sign
-            && elapsed(now, since) < cfg.reverse_brake_us
         {
-            goal = 0; // hold the brake before reversing
+            if elapsed(now, since) >= cfg.reverse_brake_us {
+                // Braked long enough: forget it, so the wrapping clock cannot bring it back.
+                self.stopped = None;
+            } else if target != 0 && target.signum() != sign {
+                goal = 0; // hold the brake before reversing
+            }
         }
         let step =
             (u64::from(cfg.slew_per_ms) * u64::from(dt_us) / 1000).min(u64::from(DUTY_SCALE) * 2) as i32;

@@ -132,12 +132,17 @@ impl<L: MotorPort, R: MotorPort, K: OutputPin> Robot<L, R, K> {
 
     /// Writes `out` to the hardware (only what changed).
     pub fn apply(&mut self, out: Outputs) -> Result<(), HwError> {
-        // The kicker goes low first, should a write below fail.
+        // Every device is written even when another fails (a failed kicker pin must not stop
+        // the failsafe's brake reaching the motors); the first error is returned.
+        let mut result = Ok(());
         if self.kick_level != Some(out.kick) {
-            self.kicker.set_state(out.kick.into()).map_err(|_| HwError::Pin)?;
-            self.kick_level = Some(out.kick);
+            match self.kicker.set_state(out.kick.into()) {
+                Ok(()) => self.kick_level = Some(out.kick),
+                Err(_) => result = Err(HwError::Pin),
+            }
         }
-        self.left.apply(out.left)?;
-        self.right.apply(out.right)
+        let left = self.left.apply(out.left);
+        let right = self.right.apply(out.right);
+        result.and(left).and(right)
     }
 }

@@ -60,15 +60,35 @@ impl Kicker {
         Some(pulse)
     }
 
-    /// Whether the solenoid is energised at `now`.
-    pub fn is_firing(&self, now: Micros) -> bool {
-        self.last.is_some_and(|(start, len)| elapsed(now, start) < len)
+    /// Whether the solenoid is energised at `now`. Call it every tick: once the recharge is
+    /// over it forgets the last pulse, so that the wrapping clock can never bring it back.
+    pub fn is_firing(&mut self, now: Micros, cfg: &KickerConfig) -> bool {
+        let Some((start, len)) = self.last else { return false };
+        let t = elapsed(now, start);
+        if t >= len.max(cfg.recharge_us) {
+            self.last = None;
+        }
+        t < len
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_clock_wrapping_round_never_fires_an_old_pulse_again() {
+        let c = KickerConfig::default();
+        let mut k = Kicker::new();
+        k.request(255, 0, &c);
+        // Ticked through the recharge, as the firmware does every millisecond...
+        for t in (0..=2_000_000).step_by(1000) {
+            k.is_firing(t, &c);
+        }
+        // ...the pulse is forgotten: 2^32 µs later the clock reads 0 again, and nothing fires.
+        assert!(!k.is_firing(0, &c));
+        assert!(!k.is_firing(5_000, &c));
+    }
 
     #[test]
     fn pulse_length_scales_with_power_and_is_clamped() {
@@ -83,9 +103,9 @@ mod tests {
         let c = KickerConfig::default();
         let mut k = Kicker::new();
         k.request(255, 1000, &c);
-        assert!(k.is_firing(1000));
-        assert!(k.is_firing(10_999));
-        assert!(!k.is_firing(11_000));
+        assert!(k.is_firing(1000, &c));
+        assert!(k.is_firing(10_999, &c));
+        assert!(!k.is_firing(11_000, &c));
     }
 
     #[test]
@@ -96,7 +116,7 @@ mod tests {
         assert!(!k.is_ready(1_999_999, &c));
         assert_eq!(k.request(200, 1_000_000, &c), None);
         assert_eq!(k.request(200, 1_999_999, &c), None);
-        assert!(!k.is_firing(1_999_999), "a refused kick fires nothing");
+        assert!(!k.is_firing(1_999_999, &c), "a refused kick fires nothing");
         assert!(k.is_ready(2_000_000, &c));
         assert!(k.request(200, 2_000_000, &c).is_some());
     }

@@ -123,14 +123,17 @@ impl RobotCore {
     }
 
     /// Advances the drive and the kicker to `now` and returns what the hardware is to be set to.
-    /// When the failsafe has tripped, both motors brake at once.
+    /// When the failsafe has tripped, both motors brake at once and the kicker is off.
     pub fn tick(&mut self, now: Micros) -> Outputs {
-        let kick = self.kicker.is_firing(now);
+        let firing = self.kicker.is_firing(now, &self.config.kicker);
         if !self.failsafe.is_live(now) {
+            // Dead link: the solenoid is cut too, mid-pulse or not.
+            let kick = false;
             self.command = None;
             let [l, r] = &mut self.wheels;
             return Outputs { left: l.brake_now(now), right: r.brake_now(now), kick };
         }
+        let kick = firing;
         let (vl, vr) = self.command.map_or((0, 0), |c| (c.v_left_mm_s, c.v_right_mm_s));
         let d = &self.config.drive;
         let [l, r] = &mut self.wheels;

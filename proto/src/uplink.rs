@@ -35,7 +35,8 @@ pub struct Telemetry {
     pub robot_id: u8,
     /// Sequence number of the last command frame this robot accepted.
     pub last_seq: u16,
-    /// Command frames accepted (valid and new), wrapping.
+    /// Command frames taken: valid, of this team, newer than the last, and carrying a record
+    /// for this robot; wrapping. Valid new frames for other robots are counted in neither.
     pub frames_accepted: u32,
     /// Frames rejected (any [`Error`]), wrapping.
     pub frames_rejected: u32,

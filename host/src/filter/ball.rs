@@ -108,6 +108,10 @@ impl BallFilter {
     pub fn update(&mut self, t_s: f64, measured: Option<Vec2>) {
         let z = measured.filter(|m| m.is_finite());
         let c = self.config;
+        if self.kf.is_some() && t_s < self.t {
+            // Older than the estimate (frames out of order): it can only pull the state back.
+            return;
+        }
         let Some(kf) = &mut self.kf else {
             if let Some(z) = z {
                 self.restart(t_s, z);
@@ -154,7 +158,11 @@ impl BallFilter {
 
     /// The trajectory from `from_s` on, sampled every `step_s` for `horizon_s`: the f(t) of
     /// interception and of the goalkeeper's entry point.
+    /// `None` before the first sighting, or for a step or horizon that is not a positive number.
     pub fn trajectory(&self, from_s: f64, horizon_s: f64, step_s: f64) -> Option<Trajectory> {
+        if !(step_s > 0.0 && horizon_s > 0.0 && (horizon_s / step_s) < 1e6) {
+            return None;
+        }
         let mut s = self.predict(from_s)?;
         let n = (horizon_s / step_s).ceil().max(1.0) as usize;
         let mut samples = Vec::with_capacity(n + 1);
@@ -184,7 +192,7 @@ impl Trajectory {
     /// sample beyond the horizon).
     pub fn at(&self, dt_s: f64) -> BallState {
         let i = (dt_s.max(0.0) / self.step_s).floor() as usize;
-        let (Some(a), Some(b)) = (self.samples.get(i), self.samples.get(i + 1)) else {
+        let (Some(a), Some(b)) = (self.samples.get(i), self.samples.get(i.saturating_add(1))) else {
             return *self.samples.last().unwrap_or(&BallState {
                 position: Vec2::ZERO,
                 velocity: Vec2::ZERO,
@@ -235,8 +243,14 @@ fn roll(c: &BallFilterConfig, s: BallState, t_s: f64) -> BallState {
             p.y = ymax.copysign(p.y) * 2.0 - p.y;
             v.y = -v.y * c.wall_restitution;
         }
+        let half_goal = w.half_goal - c.radius_m;
+        if p.x.abs() > w.half_length && p.y.abs() > half_goal {
+            // Inside a goal, its side walls turn the ball back into it.
+            p.y = half_goal.copysign(p.y) * 2.0 - p.y;
+            v.y = -v.y * c.wall_restitution;
+        }
         if p.x.abs() > xmax {
-            if p.y.abs() < w.half_goal - c.radius_m {
+            if p.y.abs() < half_goal || p.x.abs() > w.half_length {
                 // Into the goal: it stops at the back of the net.
                 let back = w.half_length + w.goal_depth - c.radius_m;
                 if p.x.abs() >= back {
@@ -304,6 +318,10 @@ mod tests {
         let s = BallState { position: Vec2::new(1.0, 0.0), velocity: Vec2::new(2.0, 0.0), t: 0.0 };
         let later = roll(&c, s, 2.0);
         assert!(later.position.x > w.half_length && later.velocity == Vec2::ZERO, "{later:?}");
+        // Into the goal at an angle: its side wall keeps it in.
+        let s = BallState { position: Vec2::new(1.30, 0.20), velocity: Vec2::new(2.0, 0.6), t: 0.0 };
+        let later = roll(&c, s, 2.0);
+        assert!(later.position.x > w.half_length && later.position.y.abs() < w.half_goal, "{later:?}");
         // A ball that stops on its own: 1 m/s at 0.4 m/s² rolls 1.25 m.
         let s = BallState { position: Vec2::new(-0.6, 0.0), velocity: Vec2::new(1.0, 0.0), t: 0.0 };
         let later = roll(&c, s, 5.0);

@@ -53,11 +53,18 @@ fn main() -> ! {
     mark!("bench_end");
     let ok = out.kick && out.left.duty != 0;
     debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
-    loop {}
+    halt()
 }
 
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
     debug::exit(debug::EXIT_FAILURE);
-    loop {}
+    halt()
+}
+
+/// Semihosting exit returns only without a debugger; then wait for an interrupt forever.
+fn halt() -> ! {
+    loop {
+        cortex_m::asm::wfi();
+    }
 }
