@@ -12,7 +12,9 @@ use crate::{brain::wrap, world::Vec2};
 pub struct LatencyConfig {
     /// From exposure to the frame reaching the brain, s.
     pub vision_latency_s: f64,
-    /// From the brain's send to the robot acting on the command, s.
+    /// From the brain's send to the robot acting on the command, s: on the simulator the
+    /// radio's 10 ms, the firmware's 1 kHz control tick, and the 4.2 ms physics step at which
+    /// the bytes arrive; 13 ms in all.
     pub command_latency_s: f64,
     /// Time constant of the wheels following a command, s.
     pub motor_time_constant_s: f32,
@@ -24,7 +26,7 @@ impl Default for LatencyConfig {
     fn default() -> Self {
         Self {
             vision_latency_s: 0.030,
-            command_latency_s: 0.010,
+            command_latency_s: 0.013,
             motor_time_constant_s: 0.08,
             half_track_m: 0.065,
         }
