@@ -129,7 +129,11 @@ mod tests {
 
     #[test]
     fn a_commanded_turn_carries_the_pose_forward() {
-        let c = LatencyConfig { motor_time_constant_s: 1e-3, ..LatencyConfig::default() };
+        let c = LatencyConfig {
+            motor_time_constant_s: 1e-3,
+            command_latency_s: 0.010,
+            ..LatencyConfig::default()
+        };
         let mut h = CommandHistory::default();
         // Spin on the spot at 2 rad/s from t = 0 (effective at 10 ms).
         h.record(0.0, 1, -0.13, 0.13);
