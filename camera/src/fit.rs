@@ -12,16 +12,9 @@ use nalgebra::{DMatrix, DVector};
 use crate::Camera;
 
 /// Why a fit failed.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
 pub struct FitError(pub String);
-
-impl core::fmt::Display for FitError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for FitError {}
 
 /// How well a fit did.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -44,16 +44,9 @@ pub struct Camera {
 }
 
 /// Why a calibration file was refused.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
 pub struct CalibrationError(pub String);
-
-impl core::fmt::Display for CalibrationError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for CalibrationError {}
 
 impl Camera {
     /// A 640 × 480 camera 3 m above the centre of the field, looking straight down, with a lens
