@@ -128,16 +128,14 @@ impl RobotCore {
         let firing = self.kicker.is_firing(now, &self.config.kicker);
         if !self.failsafe.is_live(now) {
             // Dead link: the solenoid is cut too, mid-pulse or not.
-            let kick = false;
             self.command = None;
             let [l, r] = &mut self.wheels;
-            return Outputs { left: l.brake_now(now), right: r.brake_now(now), kick };
+            return Outputs { left: l.brake_now(now), right: r.brake_now(now), kick: false };
         }
-        let kick = firing;
         let (vl, vr) = self.command.map_or((0, 0), |c| (c.v_left_mm_s, c.v_right_mm_s));
         let d = &self.config.drive;
         let [l, r] = &mut self.wheels;
-        Outputs { left: l.update(vl, now, d), right: r.update(vr, now, d), kick }
+        Outputs { left: l.update(vl, now, d), right: r.update(vr, now, d), kick: firing }
     }
 
     /// The telemetry frame the host asked for, once per request; `battery_mv` from the

@@ -227,13 +227,8 @@ impl SimLoop {
 
     /// Without a referee a goal is still an event (once per entry into a goal).
     fn watch_goals(&mut self, t: f64) {
-        let b = self.sim.ball();
-        let f = self.sim.config().field;
-        let r = self.sim.config().ball.radius;
-        let inside = f.goal_side(b.x - b.x.signum() * r, b.y);
-        if let (Some(side), false) = (inside, self.ball_in_goal) {
-            let team =
-                if self.attack_sign(TeamColor::Yellow) == side { TeamColor::Yellow } else { TeamColor::Blue };
+        let inside = sim::referee::goal_scored(&self.sim, self.attack_sign(TeamColor::Yellow));
+        if let (Some(team), false) = (inside, self.ball_in_goal) {
             self.goals[team as usize] += 1;
             self.events.push(Event::Game(GameEvent::Goal { team, t }));
         }

@@ -151,10 +151,7 @@ impl Referee {
         }
         let t = sim.time();
         let f = sim.config().field;
-        let ball = sim.ball();
-        if let Some(side) = f.goal_side(ball.x - ball.x.signum() * sim.config().ball.radius, ball.y) {
-            let scorer =
-                if self.attack_sign(TeamColor::Yellow) == side { TeamColor::Yellow } else { TeamColor::Blue };
+        if let Some(scorer) = goal_scored(sim, self.attack_sign(TeamColor::Yellow)) {
             self.score[scorer as usize] += 1;
             events.push(GameEvent::Goal { team: scorer, t });
             events.push(self.kickoff(sim));
@@ -222,6 +219,14 @@ impl Referee {
             events.push(GameEvent::RobotOutOfGoal { team: r.team, id: r.id, t });
         }
     }
+}
+
+/// The team whose goal the ball is in right now, wholly over the goal line and within the
+/// mouth, with yellow attacking the goal at `yellow_attack_sign · x > 0`.
+pub fn goal_scored(sim: &Sim, yellow_attack_sign: f32) -> Option<TeamColor> {
+    let ball = sim.ball();
+    let side = sim.config().field.goal_side(ball.x - ball.x.signum() * sim.config().ball.radius, ball.y)?;
+    Some(if side == yellow_attack_sign { TeamColor::Yellow } else { TeamColor::Blue })
 }
 
 fn kickoff_spot(i: usize) -> (f32, f32) {

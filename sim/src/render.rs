@@ -10,8 +10,12 @@ use glam::{Vec2, Vec3};
 use proto::msg::TeamColor;
 use rand::RngExt;
 use rand_pcg::Pcg64;
+use rapier2d::prelude::Vector;
 
-use crate::{BallState, Field, RobotState, SimConfig};
+use crate::{
+    BallState, Field, RobotState, SimConfig,
+    robot::{covers, to_body},
+};
 
 /// How frames are rendered.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -168,15 +172,10 @@ impl Renderer {
         for r in robots {
             let c = Vec2::new(r.x, r.y);
             let (s, co) = r.heading.sin_cos();
-            let to_body = move |q: Vec2| {
-                let d = q - c;
-                Vec2::new(co * d.x + s * d.y, -s * d.x + co * d.y)
-            };
-            let hs = robot_half_size;
             let h = robot_height;
-            self.fill(&mut buf, c, hs * 1.5, h, ROBOT_TOP_RGB, |q| {
-                let l = to_body(q);
-                l.x.abs() <= hs && l.y.abs() <= hs
+            self.fill(&mut buf, c, robot_half_size * 1.5, h, ROBOT_TOP_RGB, |q| {
+                // The body-frame helpers speak rapier's vector type.
+                covers(&config.robot, to_body(Vector::new(c.x, c.y), r.heading, Vector::new(q.x, q.y)))
             });
             let team = if r.team == TeamColor::Yellow { ColorClass::Yellow } else { ColorClass::Blue };
             let mr2 = p.marker_radius * p.marker_radius;
