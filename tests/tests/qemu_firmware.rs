@@ -227,11 +227,13 @@ fn firmware_image_in_qemu_drives_kicks_fails_safe_and_ignores_bad_frames() {
     let (t0, t1) = (left[0].0, left[left.len() - 1].0);
     let min_ramp_us = u64::from(left[left.len() - 1].1 - left[0].1) * 1000 / rate;
     assert!(t1 - t0 + 1000 >= min_ramp_us, "ramp of {} µs is faster than the slew limit", t1 - t0);
-    // One kick pulse of 10 ms (full power), to within the 1 ms control tick.
+    // One kick pulse of 10 ms (full power): the pin moves on 1 kHz control ticks, so the pulse
+    // is 9–11 ms, and the report stamps add up to half a millisecond of jitter when QEMU's
+    // SysTick runs late on a loaded machine (seen in CI: 8.98 ms).
     let kicks: Vec<&Change> = phase1.iter().filter(|c| c.name == "K").collect();
     assert_eq!(kicks.iter().map(|c| c.value).collect::<Vec<_>>(), vec![1, 0], "one pulse: {kicks:?}");
     let pulse = kicks[1].t_us - kicks[0].t_us;
-    assert!((9_000..=11_000).contains(&pulse), "pulse {pulse} µs");
+    assert!((8_500..=11_500).contains(&pulse), "pulse {pulse} µs");
 
     // Telemetry came back on UART0 for the one request.
     q.radio.set_read_timeout(Some(Duration::from_millis(500))).expect("timeout");
@@ -252,7 +254,8 @@ fn firmware_image_in_qemu_drives_kicks_fails_safe_and_ignores_bad_frames() {
         phase1.iter().filter(|c| c.t_us > last_rx.t_us).chain(stop.iter()).cloned().collect();
     let brake = after.iter().find(|c| c.name == "L.pwm" && c.value == 0).expect("failsafe braked");
     let waited = brake.t_us - last_rx.t_us;
-    assert!((100_000..=102_000).contains(&waited), "failsafe after {waited} µs");
+    // The watchdog's 100 ms, the next 1 kHz control tick, and the stamp jitter of the reports.
+    assert!((99_500..=102_500).contains(&waited), "failsafe after {waited} µs");
     apply(&mut state, &after);
     for (k, v) in [("L.pwm", 0), ("L.a", 1), ("L.b", 1), ("R.pwm", 0), ("R.a", 1), ("R.b", 1), ("K", 0)] {
         assert_eq!(state.get(k), Some(&v), "braked {k}");
