@@ -19,6 +19,7 @@ use crate::{
     filter::ball::Trajectory,
     geom::{FieldGeometry, RobotModel, Vec2},
     skills::{self, Action, Context, SkillsConfig},
+    strategy::{Plans, Scene, StrategyConfig, Team, Variant, roles::Role},
     world::{RobotBelief, WorldConfig, WorldModel},
 };
 
@@ -36,28 +37,7 @@ pub const ADJUST_REPORT_M: f32 = 0.01;
 /// Step of the ball's predicted trajectory that interception searches, s.
 pub const TRAJECTORY_STEP_S: f64 = 0.01;
 
-/// What one of our robots is doing. Targets are in the brain's frame (we attack +x).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Task {
-    /// Drive at the ball (the default): intercept it wherever it goes.
-    ChaseBall,
-    /// Drive to a pose: position (m) and heading (rad).
-    Goto {
-        /// Target position, m.
-        target: Vec2,
-        /// Target heading, rad.
-        heading: f32,
-    },
-    /// Intercept the ball (section 2.3).
-    Intercept,
-    /// Get behind the ball and kick it towards `target`.
-    Shoot {
-        /// Where the kick aims, m.
-        target: Vec2,
-    },
-    /// Stand still.
-    Stop,
-}
+pub use crate::skills::Task;
 
 /// Something the brain did that the caller should know.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -124,6 +104,9 @@ pub struct BrainConfig {
     pub world: WorldConfig,
     /// The skills.
     pub skills: SkillsConfig,
+    /// The team (section 3): which variant plays, and every idea's values. Robots given a task
+    /// ([`Brain::set_task`]) do it; the strategy plays the others.
+    pub strategy: StrategyConfig,
 }
 
 impl Default for BrainConfig {
@@ -135,6 +118,7 @@ impl Default for BrainConfig {
             motion: MotionConfig::default(),
             world: WorldConfig::default(),
             skills: SkillsConfig::default(),
+            strategy: StrategyConfig::default(),
         }
     }
 }
@@ -208,6 +192,8 @@ struct RobotSlot {
     seen_s: f64,
     /// When the last reported plan meets the ball, s (absolute); `None`: no plan reported.
     planned_meet_s: Option<f64>,
+    /// A role the strategy must give it ([`Brain::set_role`]).
+    pinned: Option<Role>,
 }
 
 /// The team's brain.
@@ -221,6 +207,8 @@ pub struct Brain {
     output: TickOutput,
     /// This tick's predicted ball trajectory (one buffer, reused every tick).
     trajectory: Trajectory,
+    /// The team's state (roles, SPAR places, the action chosen).
+    team: Team,
 }
 
 impl Default for Brain {
@@ -240,6 +228,27 @@ impl Brain {
             last_now_s: None,
             output: TickOutput::default(),
             trajectory: Trajectory::default(),
+            team: Team::default(),
+        }
+    }
+
+    /// The team's state as of the last tick (roles, the action chosen).
+    pub fn team(&self) -> &Team {
+        &self.team
+    }
+
+    /// Pins robot `id`'s role: the strategy gives it `role` whatever the times say (and takes
+    /// away any task given it). Returns `false` when the brain already keeps [`MAX_ROBOTS`]
+    /// other robots.
+    pub fn set_role(&mut self, id: u8, role: Role) -> bool {
+        match self.slot(id) {
+            Some(s) => {
+                s.pinned = Some(role);
+                s.assigned = false;
+                s.task = Task::ChaseBall;
+                true
+            }
+            None => false,
         }
     }
 
@@ -265,6 +274,7 @@ impl Brain {
             Some(s) => {
                 s.task = task;
                 s.assigned = true;
+                s.pinned = None;
                 s.holding = false;
                 s.adjusted_to = None;
                 s.planned_meet_s = None;
@@ -277,6 +287,11 @@ impl Brain {
     /// Every robot the brain keeps (given a task, or seen lately), with its task.
     pub fn tasks(&self) -> impl Iterator<Item = (u8, Task)> + '_ {
         self.slots.iter().map(|s| (s.id, s.task))
+    }
+
+    /// The robots given a task by [`Brain::set_task`], with it.
+    pub fn given_tasks(&self) -> impl Iterator<Item = (u8, Task)> + '_ {
+        self.slots.iter().filter(|s| s.assigned).map(|s| (s.id, s.task))
     }
 
     /// Robot `id`'s task.
@@ -315,6 +330,7 @@ impl Brain {
             adjusted_to: None,
             seen_s: self.world.now_s,
             planned_meet_s: None,
+            pinned: None,
         };
         if self.slots.is_full() {
             // Room for a robot seen now: forget one seen before but long gone, with no task given.
@@ -358,21 +374,27 @@ impl Brain {
         // brain's state changes.
         let mut trajectory = core::mem::take(&mut self.trajectory);
         let seen = self.world.ball_trajectory_into(&mut trajectory, f64::from(horizon), TRAJECTORY_STEP_S);
+        let plans = self.plan(game, seen.then_some(&trajectory));
         for i in 0..self.world.ours.len() {
             let r = self.world.ours[i];
             let Some(slot) = self.slot(r.id).copied() else {
                 self.output.note(Note::RobotDropped { id: r.id });
                 continue;
             };
+            let planned = plans.iter().find(|p| p.id == r.id);
+            let slot = planned.map_or(slot, |p| RobotSlot { task: p.task, ..slot });
+            let report = planned.is_none();
             if let Some(s) = self.slot(r.id) {
                 s.seen_s = now;
             }
             let action = match command {
                 GameCommand::Halt => Action::STILL,
                 // Play is stopped: robots may move but must not play the ball.
-                GameCommand::Stop => Action { kick: None, ..self.act(&r, slot, seen.then_some(&trajectory)) },
+                GameCommand::Stop => {
+                    Action { kick: None, ..self.act(&r, slot, seen.then_some(&trajectory), report) }
+                }
                 GameCommand::Kickoff | GameCommand::Running => {
-                    self.act(&r, slot, seen.then_some(&trajectory))
+                    self.act(&r, slot, seen.then_some(&trajectory), report)
                 }
             };
             let w = motion::limit(&self.config.motion, action.wheels, slot.last, dt);
@@ -389,6 +411,40 @@ impl Brain {
         let sent = self.output.commands;
         self.world.record_commands(sent.commands().iter().map(|c| (c.robot_id, c.left_m_s, c.right_m_s)));
         &self.output
+    }
+
+    /// The strategy's plan for the robots it plays (those given no task), when a variant plays
+    /// and the ball is seen.
+    fn plan(&mut self, game: &GameState, trajectory: Option<&Trajectory>) -> Plans {
+        let c = &self.config;
+        let (Some(ball), false) = (self.world.ball, c.strategy.variant == Variant::None) else {
+            return Plans::new();
+        };
+        let ours: heapless::Vec<RobotBelief, MAX_ROBOTS> = self
+            .world
+            .ours
+            .iter()
+            .filter(|r| self.slots.iter().find(|s| s.id == r.id).is_none_or(|s| !s.assigned))
+            .take(MAX_ROBOTS)
+            .copied()
+            .collect();
+        let pinned: heapless::Vec<(u8, Role), MAX_ROBOTS> =
+            self.slots.iter().filter_map(|s| s.pinned.map(|r| (s.id, r))).collect();
+        let (yellow, blue) = (i32::from(game.goals_yellow), i32::from(game.goals_blue));
+        let score_diff = if c.team == TeamColor::Yellow { yellow - blue } else { blue - yellow };
+        let scene = Scene {
+            ball,
+            ball_velocity: self.world.ball_velocity,
+            trajectory,
+            ours: &ours,
+            theirs: &self.world.theirs,
+            field: &c.field,
+            robot: &c.robot,
+            motion: &c.motion,
+            ball_radius_m: c.world.ball.radius_m,
+            score_diff,
+        };
+        self.team.plan(&c.strategy, &scene, &pinned)
     }
 
     /// Every robot but `id`, as obstacles.
@@ -408,7 +464,15 @@ impl Brain {
     }
 
     /// What the skills say robot `r` with state `slot` does this tick.
-    fn act(&mut self, r: &RobotBelief, slot: RobotSlot, trajectory: Option<&Trajectory>) -> Action {
+    /// `report`: whether its goto's moved targets are reported (not for the strategy's, which
+    /// move every tick).
+    fn act(
+        &mut self,
+        r: &RobotBelief,
+        slot: RobotSlot,
+        trajectory: Option<&Trajectory>,
+        report: bool,
+    ) -> Action {
         let c = &self.config;
         let reversing = slot.last.left + slot.last.right < 0.0;
         let pose = Pose { position: r.position, heading: r.heading, reversing };
@@ -436,7 +500,8 @@ impl Brain {
                 let used = skills::goto::reachable(&cx, &skills.goto, target, heading, &obstacles);
                 let moved =
                     used != target && slot.adjusted_to.is_none_or(|a| (a - used).length() > ADJUST_REPORT_M);
-                let note = moved.then_some(Note::TargetAdjusted { id: r.id, requested: target, used });
+                let note =
+                    (moved && report).then_some(Note::TargetAdjusted { id: r.id, requested: target, used });
                 let (action, holding) =
                     skills::goto::goto(&cx, &skills.goto, pose, used, heading, &obstacles, slot.holding);
                 let adjusted = if used == target {
@@ -514,6 +579,13 @@ mod tests {
         f
     }
 
+    /// A brain without a strategy: every robot chases the ball.
+    fn chasing() -> Brain {
+        let mut c = BrainConfig::default();
+        c.strategy.variant = Variant::None;
+        Brain::new(c)
+    }
+
     fn run(brain: &mut Brain, game: &GameState, ticks: u32) -> TickOutput {
         for i in 0..ticks {
             brain.tick(&frame(f64::from(i) / 60.0), game);
@@ -572,7 +644,7 @@ mod tests {
 
     #[test]
     fn an_intercept_reports_its_plan_once_and_again_only_when_it_moves() {
-        let mut b = Brain::default();
+        let mut b = chasing();
         let mut plans = Vec::new();
         for i in 0..60 {
             let out = b.tick(&frame(f64::from(i) / 60.0), &GameState::RUNNING);

@@ -7,7 +7,7 @@
 //! feature `sim`).
 //!
 //! Layering (imports only point down): [`geom`] ← [`vision`], [`filter`], [`control`] ←
-//! [`world`], [`skills`] ← [`brain`] ← [`io`], [`runtime`] ← [`simulation`].
+//! [`world`], [`skills`] ← [`strategy`] ← [`brain`] ← [`io`], [`runtime`] ← [`simulation`].
 
 pub mod brain;
 pub mod control;
@@ -18,6 +18,7 @@ pub mod runtime;
 #[cfg(feature = "sim")]
 pub mod simulation;
 pub mod skills;
+pub mod strategy;
 pub mod vision;
 pub mod world;
 

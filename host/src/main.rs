@@ -72,6 +72,15 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// Play many seeded matches between two teams in parallel and print the table; or merge the
+    /// JSON outputs of shards (`tournament merge A.json B.json ...`).
+    #[command(args_conflicts_with_subcommands = true)]
+    Tournament {
+        #[command(subcommand)]
+        merge: Option<Merge>,
+        #[command(flatten)]
+        args: TournamentArgs,
+    },
     /// The thinnest closed loop: one robot drives to the ball through camera, brain (eq. 1),
     /// proto frames, radio and the real firmware core.
     Chase {
@@ -79,6 +88,62 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
     },
+}
+
+/// `tournament merge`.
+#[derive(Debug, Subcommand)]
+enum Merge {
+    /// Merge the `--json` outputs of a tournament's shards into its table.
+    Merge {
+        /// The shard outputs (one JSON line each).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Print the merged table as one line of JSON.
+        #[arg(long)]
+        json: bool,
+        /// Write a chart of the goal difference per match (SVG).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+}
+
+/// `tournament`'s options.
+#[derive(Debug, clap::Args)]
+struct TournamentArgs {
+    /// Our team: a variant (full, no-spar, no-decision, cmu97) or a simulator team (chaser,
+    /// wall, idle).
+    #[arg(long, default_value = "full")]
+    us: String,
+    /// Their team (the same names).
+    #[arg(long, default_value = "chaser")]
+    them: String,
+    /// Matches to play (match i uses seed S + i).
+    #[arg(long, default_value_t = 100)]
+    matches: u64,
+    /// Seed of match 0.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Length of each of the two halves, s of sim time.
+    #[arg(long, default_value_t = 120.0)]
+    half_s: f64,
+    /// Robots a side (1 to 5).
+    #[arg(long, default_value_t = 5)]
+    robots: u8,
+    /// The field: robocup99, vss3 or vss5.
+    #[arg(long, default_value = "robocup99")]
+    preset: String,
+    /// Threads (default: the machine's cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Play only the matches with i mod K = I (I/K).
+    #[arg(long, default_value = "0/1")]
+    shard: String,
+    /// Print the table as one line of JSON.
+    #[arg(long)]
+    json: bool,
+    /// Write a chart of the goal difference per match (SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
 }
 
 /// What our brain sees on the simulator.
@@ -107,6 +172,10 @@ fn main() -> Result<()> {
             play::scenario(&file, seed, json, trace, vision == Seeing::Pixels)
         }
         Command::Chase { seed } => play::chase(seed),
+        Command::Tournament { merge: Some(Merge::Merge { files, json, plot }), .. } => {
+            play::merge(&files, json, plot.as_deref())
+        }
+        Command::Tournament { merge: None, args } => play::tournament(&args),
         Command::FitTime { trials, seed } => play::fit_time(trials, seed),
         Command::Calibrate { points, initial, out } => calibrate(&points, initial.as_deref(), out.as_deref()),
     }
@@ -182,7 +251,7 @@ mod play {
             for e in &s.events[printed..] {
                 use host::simulation::summary::EventOut::*;
                 match e {
-                    Goal { team, t } => println!(
+                    Goal { team, t, .. } => println!(
                         "{t:7.2} s  goal for {team}  ({} : {} yellow : blue)",
                         s.score_yellow(),
                         s.score_blue()
@@ -285,6 +354,80 @@ mod play {
         Ok(())
     }
 
+    pub fn tournament(a: &super::TournamentArgs) -> Result<()> {
+        use host::simulation::tournament::{Side, TournamentConfig};
+        let side = |flag: &str, name: &str| Side::parse(name).map_err(|e| anyhow::anyhow!("--{flag}: {e}"));
+        let Some(field) = host::geom::FieldGeometry::preset(&a.preset) else {
+            bail!("--preset {}: expected robocup99, vss3 or vss5", a.preset)
+        };
+        let shard = a
+            .shard
+            .split_once('/')
+            .and_then(|(i, k)| Some((i.trim().parse::<u64>().ok()?, k.trim().parse::<u64>().ok()?)))
+            .ok_or_else(|| anyhow::anyhow!("--shard {}: expected I/K, two whole numbers", a.shard))?;
+        let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+        let cfg = TournamentConfig {
+            us: (a.us.clone(), side("us", &a.us)?),
+            them: (a.them.clone(), side("them", &a.them)?),
+            matches: a.matches,
+            seed: a.seed,
+            half_s: a.half_s,
+            robots: a.robots,
+            preset: (a.preset.clone(), field),
+            jobs: a.jobs.unwrap_or(cores),
+            shard,
+        };
+        cfg.check().map_err(anyhow::Error::msg)?;
+        let mine = (0..cfg.matches).filter(|i| i % shard.1 == shard.0).count() as u64;
+        let bar = indicatif::ProgressBar::new(mine);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} matches, {elapsed} (eta {eta})")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        let started = Instant::now();
+        let out = host::simulation::tournament::run(&cfg, &|| bar.inc(1)).map_err(anyhow::Error::msg)?;
+        bar.finish_and_clear();
+        report(&out, a.json, a.plot.as_deref())?;
+        if !a.json {
+            println!("  {:.1} s of wall time on {} threads", started.elapsed().as_secs_f64(), cfg.jobs);
+        }
+        Ok(())
+    }
+
+    pub fn merge(files: &[std::path::PathBuf], json: bool, plot: Option<&Path>) -> Result<()> {
+        use host::simulation::tournament::TournamentOut;
+        let parts = files
+            .iter()
+            .map(|f| {
+                let text =
+                    std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))?;
+                serde_json::from_str::<TournamentOut>(text.trim())
+                    .with_context(|| format!("{}: not a tournament's --json output", f.display()))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let out = TournamentOut::merge(&parts).map_err(anyhow::Error::msg)?;
+        report(&out, json, plot)
+    }
+
+    fn report(
+        out: &host::simulation::tournament::TournamentOut,
+        json: bool,
+        plot: Option<&Path>,
+    ) -> Result<()> {
+        if json {
+            println!("{}", serde_json::to_string(out)?);
+        } else {
+            println!("{}", out.table());
+        }
+        if let Some(path) = plot {
+            host::simulation::tournament::plot(out, path).map_err(anyhow::Error::msg)?;
+            if !json {
+                println!("  goal difference per match drawn in {}", path.display());
+            }
+        }
+        Ok(())
+    }
+
     pub fn chase(seed: u64) -> Result<()> {
         let setup = demo::default_setup();
         let config = SimConfig { seed, ..Default::default() };
@@ -336,6 +479,12 @@ mod play {
         bail!(NO_SIM)
     }
     pub fn fit_time(_: u64, _: u64) -> Result<()> {
+        bail!(NO_SIM)
+    }
+    pub fn tournament(_: &super::TournamentArgs) -> Result<()> {
+        bail!(NO_SIM)
+    }
+    pub fn merge(_: &[std::path::PathBuf], _: bool, _: Option<&Path>) -> Result<()> {
         bail!(NO_SIM)
     }
 }

@@ -19,6 +19,8 @@ pub struct RefereeConfig {
     pub stuck_speed_m_s: f32,
     /// A ball stuck this long is restarted as a free ball, s.
     pub stuck_time_s: f64,
+    /// Whether yellow attacks the goal at +x in the first half (else blue does).
+    pub yellow_starts_positive_x: bool,
 }
 
 impl Default for RefereeConfig {
@@ -29,6 +31,7 @@ impl Default for RefereeConfig {
             switch_sides: true,
             stuck_speed_m_s: 0.1,
             stuck_time_s: 5.0,
+            yellow_starts_positive_x: true,
         }
     }
 }
@@ -98,7 +101,7 @@ impl Referee {
             half: 1,
             half_started_s: 0.0,
             stuck_since_s: None,
-            yellow_attacks_positive_x: true,
+            yellow_attacks_positive_x: config.yellow_starts_positive_x,
             finished: false,
         }
     }

@@ -10,7 +10,9 @@
 
 pub mod demo;
 pub mod summary;
+pub mod tournament;
 pub mod trials;
+pub mod umpire;
 
 use proto::msg::{CommandSet, GameCommand, GameState, TeamColor};
 use sim::{
@@ -89,6 +91,17 @@ pub enum Event {
     },
     /// With [`SimLoop::with_trace`]: the brain's ball after a tick, beside the true ball.
     BallEstimate(BallTrace),
+    /// A shot, pass or save, as the [`umpire`] reads them.
+    Play(umpire::Play),
+}
+
+/// The other team on the field.
+#[derive(Debug)]
+enum Rival {
+    /// One of the simulator's teams.
+    Sim(OpponentTeam),
+    /// A brain of ours (another variant, say), over its own radio channel.
+    Brain { brain: Box<Brain>, packer: CommandPacker },
 }
 
 /// The brain's ball estimate at one tick and the simulator's true ball then, in the field
@@ -114,7 +127,10 @@ pub struct SimLoop {
     pub brain: Brain,
     /// The referee, when the run is a match.
     pub referee: Option<Referee>,
-    opponent: Option<OpponentTeam>,
+    rival: Option<Rival>,
+    umpire: umpire::Umpire,
+    /// For each goal in order: the robot that touched the ball last before it.
+    pub goal_touches: Vec<Option<(TeamColor, u8)>>,
     packer: CommandPacker,
     team: TeamColor,
     vision: Option<Vision>,
@@ -141,7 +157,9 @@ impl SimLoop {
             sim: Sim::new(sim_config, setup),
             brain: Brain::new(config),
             referee: None,
-            opponent: None,
+            rival: None,
+            umpire: umpire::Umpire::default(),
+            goal_touches: Vec::new(),
             packer: CommandPacker::new(config.team as u8),
             team: config.team,
             vision: None,
@@ -158,8 +176,27 @@ impl SimLoop {
     /// Adds an opponent team, playing the other colour.
     pub fn with_opponent(mut self, kind: Opponent) -> Self {
         let c = self.sim.config();
-        self.opponent = Some(OpponentTeam::new(kind, self.team.opponent(), c.field, c.robot.model));
+        self.rival = Some(Rival::Sim(OpponentTeam::new(kind, self.team.opponent(), c.field, c.robot.model)));
         self
+    }
+
+    /// Adds a brain of ours as the other team, playing the other colour with `config` (on the
+    /// simulator's field and robots, like ours).
+    pub fn with_rival_brain(mut self, config: BrainConfig) -> Self {
+        let c = self.sim.config();
+        let team = self.team.opponent();
+        let mut config = BrainConfig { team, field: c.field, robot: c.robot.model, ..config };
+        config.world.ball.radius_m = c.ball.radius;
+        self.rival = Some(Rival::Brain {
+            brain: Box::new(Brain::new(config)),
+            packer: CommandPacker::new(team as u8),
+        });
+        self
+    }
+
+    /// The team colour our brain plays.
+    pub fn team(&self) -> TeamColor {
+        self.team
     }
 
     /// Records the brain's ball at every tick, beside the truth, as [`Event::BallEstimate`].
@@ -286,21 +323,56 @@ impl SimLoop {
             }
             self.frames += 1;
         }
-        if let (Some(frame), Some(opp)) = (detections, &mut self.opponent) {
-            let sign = match &self.referee {
-                Some(r) => r.attack_sign(opp.team()),
-                None => -1.0,
-            };
-            let bytes = opp.tick(&frame, sign);
-            self.sim.send_radio(opp.team(), &bytes);
+        if let Some(frame) = detections {
+            let game = self.game_state();
+            let sign = self.attack_sign(self.team.opponent());
+            match &mut self.rival {
+                Some(Rival::Sim(opp)) => {
+                    let bytes = opp.tick(&frame, sign);
+                    self.sim.send_radio(opp.team(), &bytes);
+                }
+                Some(Rival::Brain { brain, packer }) => {
+                    let team = brain.config().team;
+                    let mut radio = SimRadio { sim: &mut self.sim, team, packer };
+                    // The simulator's radio cannot fail.
+                    let _ = runtime::cycle(brain, &frame, &game, &mut radio);
+                }
+                None => {}
+            }
         }
         let t = self.sim.time();
-        self.events.extend(self.sim.take_events().into_iter().map(Event::Field));
+        let field_events = self.sim.take_events();
+        self.umpire_step(&field_events);
+        self.events.extend(field_events.into_iter().map(Event::Field));
+        let goals_before = self.score();
         match &mut self.referee {
             Some(r) => self.events.extend(r.step(&mut self.sim).into_iter().map(Event::Game)),
             None => self.watch_goals(t),
         }
+        if self.score() != goals_before {
+            self.goal_touches.push(self.umpire.last_touch());
+            if self.referee.is_some() {
+                // The referee's kickoff follows its goal.
+                self.umpire.restart();
+            }
+        }
+        if matches!(
+            self.events.last(),
+            Some(Event::Game(GameEvent::Kickoff { .. } | GameEvent::FreeBall { .. }))
+        ) {
+            self.umpire.restart();
+        }
         self.watch_arrivals(t);
+    }
+
+    fn umpire_step(&mut self, field_events: &[SimEvent]) {
+        let b = self.sim.ball();
+        let yellow = self.attack_sign(TeamColor::Yellow);
+        let sign = |t: TeamColor| if t == TeamColor::Yellow { yellow } else { -yellow };
+        let mut plays = Vec::new();
+        let field = self.sim.config().field;
+        self.umpire.step(field_events, ([b.x, b.y], [b.vx, b.vy]), &field, sign, &mut plays);
+        self.events.extend(plays.into_iter().map(Event::Play));
     }
 
     /// Runs until sim time `t_s` or until the referee ends the match.
@@ -322,7 +394,8 @@ impl SimLoop {
 
     fn watch_arrivals(&mut self, t: f64) {
         let flip = AttackFrame::new(self.attack_sign(self.team));
-        let goals: heapless::Vec<(u8, Task), { crate::brain::MAX_ROBOTS }> = self.brain.tasks().collect();
+        let goals: heapless::Vec<(u8, Task), { crate::brain::MAX_ROBOTS }> =
+            self.brain.given_tasks().collect();
         for (id, task) in goals {
             let Task::Goto { heading, .. } = task else { continue };
             // Judged at the place the robot is going: a blocked target's reachable stand-in.

@@ -8,7 +8,7 @@ use sim::{GameEvent, SimEvent};
 use crate::{
     brain::Note,
     geom::AttackFrame,
-    simulation::{Event, SimLoop},
+    simulation::{Event, SimLoop, umpire::Play},
 };
 
 /// A team colour as it is written: `"yellow"` or `"blue"`.
@@ -23,8 +23,15 @@ fn color(t: TeamColor) -> &'static str {
 #[derive(Debug, Clone, Serialize, PartialEq)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum EventOut {
-    /// A goal for `team`.
-    Goal { team: &'static str, t: f64 },
+    /// A goal for `team`, with the robot that touched the ball last before it (a goal whose
+    /// last touch is by the other team is an own goal).
+    Goal { team: &'static str, t: f64, last_touch: Option<TouchOut> },
+    /// A shot at the goal `team` attacks (see `host::simulation::umpire` for how plays are read).
+    Shot { team: &'static str, robot: u8, t: f64 },
+    /// A pass from `from` to `to`, received at `t`.
+    Pass { team: &'static str, from: u8, to: u8, t: f64 },
+    /// A shot stopped by `team`'s robot.
+    Save { team: &'static str, robot: u8, t: f64 },
     /// A robot touched the ball.
     Touch { team: &'static str, robot: u8, t: f64 },
     /// Two robots came into contact (impulse in N·s).
@@ -68,9 +75,17 @@ pub enum EventOut {
     FullTime { t: f64 },
 }
 
+/// A robot, by team and id.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct TouchOut {
+    team: &'static str,
+    robot: u8,
+}
+
 impl EventOut {
-    /// `e` as written, with brain-frame positions turned to the field frame by `sign`.
-    fn new(e: &Event, sign: f32) -> Self {
+    /// `e` as written, with brain-frame positions turned to the field frame by `sign`; a goal
+    /// carries `last_touch`.
+    fn new(e: &Event, sign: f32, last_touch: Option<(TeamColor, u8)>) -> Self {
         let flip = AttackFrame::new(sign);
         match *e {
             Event::Brain(Note::TargetAdjusted { id, requested, used }) => Self::TargetAdjusted {
@@ -107,7 +122,14 @@ impl EventOut {
                 true_position: b.truth.0.to_array(),
                 true_velocity: b.truth.1.to_array(),
             },
-            Event::Game(GameEvent::Goal { team, t }) => Self::Goal { team: color(team), t },
+            Event::Game(GameEvent::Goal { team, t }) => Self::Goal {
+                team: color(team),
+                t,
+                last_touch: last_touch.map(|(team, robot)| TouchOut { team: color(team), robot }),
+            },
+            Event::Play(Play::Shot { team, robot, t }) => Self::Shot { team: color(team), robot, t },
+            Event::Play(Play::Pass { team, from, to, t }) => Self::Pass { team: color(team), from, to, t },
+            Event::Play(Play::Save { team, robot, t }) => Self::Save { team: color(team), robot, t },
             Event::Game(GameEvent::Kickoff { t }) => Self::Kickoff { t },
             Event::Game(GameEvent::FreeBall { t }) => Self::FreeBall { t },
             Event::Game(GameEvent::RobotOutOfGoal { team, id, t }) => {
@@ -178,11 +200,21 @@ impl Summary {
             sim_time_s: lp.sim.time(),
             wall_time_s,
             score: ScoreOut { yellow, blue },
-            events: lp
-                .events
-                .iter()
-                .map(|e| EventOut::new(e, lp.attack_sign(lp.brain.config().team)))
-                .collect(),
+            events: {
+                let mut goals = lp.goal_touches.iter().copied();
+                let sign = lp.attack_sign(lp.brain.config().team);
+                lp.events
+                    .iter()
+                    .map(|e| {
+                        let touch = if matches!(e, Event::Game(GameEvent::Goal { .. })) {
+                            goals.next().flatten()
+                        } else {
+                            None
+                        };
+                        EventOut::new(e, sign, touch)
+                    })
+                    .collect()
+            },
             ball: BallOut { x: b.x, y: b.y, vx: b.vx, vy: b.vy },
             robots: lp
                 .sim

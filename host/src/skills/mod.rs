@@ -21,6 +21,30 @@ use crate::{
     geom::{FieldGeometry, RobotModel, Vec2},
 };
 
+/// What one of our robots is doing: a skill and what it is after. Targets are in the brain's
+/// frame (we attack +x).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Task {
+    /// Drive at the ball (the default without a strategy): intercept it wherever it goes.
+    ChaseBall,
+    /// Drive to a pose: position (m) and heading (rad).
+    Goto {
+        /// Target position, m.
+        target: Vec2,
+        /// Target heading, rad.
+        heading: f32,
+    },
+    /// Intercept the ball (section 2.3).
+    Intercept,
+    /// Get behind the ball and kick it towards `target`.
+    Shoot {
+        /// Where the kick aims, m.
+        target: Vec2,
+    },
+    /// Stand still.
+    Stop,
+}
+
 /// Every skill's configuration; all named values with units.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]

@@ -1,0 +1,248 @@
+//! The goalkeeper (section 3.1). When the ball's estimated speed towards our goal is above a
+//! threshold, the goalie goes straight to the ball's predicted entry point on its line (from the
+//! ball filter's trajectory, walls included) to be there before the ball. Otherwise it stands
+//! where the bisector of the angle the ball sees between the goal posts meets its arc, which
+//! leaves the least of the goal open; teammates between the ball and the goal (the defenders)
+//! shadow part of it, and the goalie bisects the widest part they leave open (section 4: the
+//! goalkeeper and the defenders cover different angles). A slow ball in our box it clears, away
+//! from our goal.
+
+use super::{Scene, angles};
+use crate::{geom::Vec2, skills::Task};
+
+/// Configuration of [`keep`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GoalkeeperConfig {
+    /// Above this speed towards our goal the ball counts as a shot and the goalie goes to its
+    /// entry point, m/s.
+    pub shot_speed_m_s: f32,
+    /// The arc the goalie stands on when there is no shot: its radius about the goal's centre,
+    /// m.
+    pub arc_radius_m: f32,
+    /// The goalie's centre stays at least its half size and this far in front of the goal line,
+    /// m.
+    pub line_gap_m: f32,
+    /// An entry point this far outside a post still counts as one (the ball is big), m.
+    pub post_margin_m: f32,
+    /// Our box, where the goalie clears a slow ball: its depth from the goal line, m …
+    pub box_depth_m: f32,
+    /// … and half its width, m.
+    pub box_half_width_m: f32,
+    /// A ball slower than this in our box is cleared, m/s.
+    pub clear_speed_m_s: f32,
+}
+
+impl Default for GoalkeeperConfig {
+    fn default() -> Self {
+        Self {
+            shot_speed_m_s: 0.3,
+            arc_radius_m: 0.12,
+            line_gap_m: 0.01,
+            post_margin_m: 0.03,
+            box_depth_m: 0.25,
+            box_half_width_m: 0.40,
+            clear_speed_m_s: 0.3,
+        }
+    }
+}
+
+/// What the goalie does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Keeping {
+    /// A shot is coming: to its entry point on the goalie's line.
+    Save {
+        /// Where, m (brain frame).
+        entry: Vec2,
+    },
+    /// No shot: on the bisector of the open goal, on the arc.
+    Position {
+        /// Where, m.
+        at: Vec2,
+    },
+    /// A slow ball in our box: kicked away from our goal.
+    Clear {
+        /// Where the kick aims, m.
+        target: Vec2,
+    },
+}
+
+impl Keeping {
+    /// The task that carries it out (the goalie faces along its line, so that it moves across
+    /// the goal driving straight).
+    pub fn task(&self) -> Task {
+        let across = core::f32::consts::FRAC_PI_2;
+        match *self {
+            Self::Save { entry } => Task::Goto { target: entry, heading: across },
+            Self::Position { at } => Task::Goto { target: at, heading: across },
+            Self::Clear { target } => Task::Shoot { target },
+        }
+    }
+}
+
+/// The x of the goalie's line (its centre on it blocks the goal mouth), brain frame, m.
+pub fn line_x(cfg: &GoalkeeperConfig, scene: &Scene) -> f32 {
+    -scene.field.half_length() + scene.robot.half_size_m + cfg.line_gap_m
+}
+
+/// Whether the ball at `p` is in our box.
+pub fn in_box(cfg: &GoalkeeperConfig, scene: &Scene, p: Vec2) -> bool {
+    p.x < -scene.field.half_length() + cfg.box_depth_m && p.y.abs() < cfg.box_half_width_m
+}
+
+/// Where the ball, on its predicted path, crosses the goalie's line inside the goal mouth
+/// (widened by the post margin), m; `None` when it does not within the prediction.
+pub fn entry_point(cfg: &GoalkeeperConfig, scene: &Scene) -> Option<Vec2> {
+    let x = line_x(cfg, scene);
+    let mouth = scene.field.half_goal() + cfg.post_margin_m;
+    let crossing = |a: Vec2, b: Vec2| {
+        (a.x > x && b.x <= x).then(|| {
+            let s = (a.x - x) / (a.x - b.x);
+            Vec2::new(x, a.y + s * (b.y - a.y))
+        })
+    };
+    let hit = match scene.trajectory {
+        Some(traj) => traj.samples().windows(2).find_map(|w| crossing(w[0].position, w[1].position)),
+        None if scene.ball_velocity.x < 0.0 => {
+            let t = (x - scene.ball.x) / scene.ball_velocity.x;
+            (t >= 0.0).then(|| scene.ball + scene.ball_velocity * t)
+        }
+        None => None,
+    }?;
+    (hit.y.abs() <= mouth)
+        .then_some(Vec2::new(x, hit.y.clamp(-scene.field.half_goal(), scene.field.half_goal())))
+}
+
+/// The point on the goalie's arc on the bisector of the widest part of our goal the ball sees
+/// unshadowed by `blockers` (teammates in front of the goal), m.
+pub fn bisector_point(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) -> Vec2 {
+    let hx = scene.field.half_length();
+    let centre = Vec2::new(-hx, 0.0);
+    let b = scene.ball;
+    let floor = line_x(cfg, scene);
+    let clamp =
+        |p: Vec2| Vec2::new(p.x.max(floor), p.y.clamp(-scene.field.half_goal(), scene.field.half_goal()));
+    if b.x <= -hx + 1e-3 {
+        // A ball on or behind our goal line: stand in front of it on the line.
+        return clamp(Vec2::new(floor, b.y));
+    }
+    let view = angles::View { from: b, axis: (centre - b).y.atan2((centre - b).x) };
+    let posts = [Vec2::new(-hx, -scene.field.half_goal()), Vec2::new(-hx, scene.field.half_goal())];
+    let (a, c) = (view.angle_of(posts[0]), view.angle_of(posts[1]));
+    let range = angles::Span { lo: a.min(c), hi: a.max(c) };
+    let reach = (b - centre).length();
+    let mut shadows: heapless::Vec<angles::Span, { angles::MAX_SHADOWS }> = heapless::Vec::new();
+    for p in blockers {
+        if let Some(s) = view.shadow(*p, scene.robot.half_size_m + scene.ball_radius_m, reach) {
+            let _ = shadows.push(s);
+        }
+    }
+    let open = angles::free(range, &shadows).0.unwrap_or(range);
+    let u = view.direction(open.middle());
+    // The first crossing of the ray b + t·u with the circle |p − centre| = R.
+    let r = cfg.arc_radius_m;
+    let m = b - centre;
+    let (bq, cq) = (m.dot(u), m.length_squared() - r * r);
+    let disc = bq * bq - cq;
+    let at = if cq <= 0.0 {
+        // The ball is inside the arc: stand between it and the goal's centre.
+        centre + m.normalize_or(Vec2::X) * r.min(m.length())
+    } else if disc >= 0.0 {
+        b + u * (-bq - disc.sqrt())
+    } else {
+        // The bisector passes wide of the arc (the open part is at a post): the point of the
+        // bisector nearest the goal's centre.
+        b + u * (-bq).max(0.0)
+    };
+    clamp(at)
+}
+
+/// What the goalie does this tick.
+pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) -> Keeping {
+    let goal = Vec2::new(-scene.field.half_length(), 0.0);
+    let towards_goal = scene.ball_velocity.dot((goal - scene.ball).normalize_or(Vec2::ZERO));
+    if towards_goal > cfg.shot_speed_m_s
+        && let Some(entry) = entry_point(cfg, scene)
+    {
+        return Keeping::Save { entry };
+    }
+    if in_box(cfg, scene, scene.ball) && scene.ball_velocity.length() < cfg.clear_speed_m_s {
+        // Out to the side of the ball, upfield: never across the front of our goal.
+        let side = if scene.ball.y >= 0.0 { 1.0 } else { -1.0 };
+        return Keeping::Clear { target: Vec2::new(0.0, side * scene.field.half_width()) };
+    }
+    Keeping::Position { at: bisector_point(cfg, scene, blockers) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::strategy::tests::scene_with;
+
+    #[test]
+    fn with_no_shot_the_goalie_bisects_the_goal_on_its_arc() {
+        let cfg = GoalkeeperConfig::default();
+        scene_with(Vec2::new(0.0, 0.0), Vec2::ZERO, |s| {
+            // Ball straight in front: the goalie on the axis, on its arc.
+            let p = bisector_point(&cfg, s, &[]);
+            assert!(p.y.abs() < 1e-4, "{p}");
+            assert!((p.x - (-s.field.half_length() + cfg.arc_radius_m)).abs() < 1e-3, "{p}");
+        });
+        scene_with(Vec2::new(-0.6, 0.5), Vec2::ZERO, |s| {
+            // Ball up and to the left: the goalie moves that way, and the two posts make equal
+            // angles with the line ball → goalie.
+            let p = bisector_point(&cfg, s, &[]);
+            assert!(p.y > 0.02, "{p}");
+            let hx = s.field.half_length();
+            let to = |q: Vec2| (q - s.ball).normalize();
+            let g = to(p);
+            let (a, b) = (to(Vec2::new(-hx, 0.25)).angle_to(g), g.angle_to(to(Vec2::new(-hx, -0.25))));
+            assert!((a - b).abs() < 0.02, "{a} {b}");
+        });
+    }
+
+    #[test]
+    fn a_defender_in_front_moves_the_goalie_to_the_open_side() {
+        let cfg = GoalkeeperConfig::default();
+        scene_with(Vec2::new(0.0, 0.0), Vec2::ZERO, |s| {
+            // A defender shadowing the upper half of the goal: the goalie covers the lower.
+            let defender = Vec2::new(-0.9, 0.07);
+            let p = bisector_point(&cfg, s, &[defender]);
+            assert!(p.y < -0.03, "{p}");
+        });
+    }
+
+    #[test]
+    fn a_shot_sends_the_goalie_to_its_entry_point() {
+        let cfg = GoalkeeperConfig::default();
+        // From (0, 0.3) at 2 m/s towards (-hx, -0.1).
+        let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
+        let from = Vec2::new(0.0, 0.3);
+        let v = (Vec2::new(-hx, -0.1) - from).normalize() * 2.0;
+        scene_with(from, v, |s| match keep(&cfg, s, &[]) {
+            Keeping::Save { entry } => {
+                assert!((entry.x - line_x(&cfg, s)).abs() < 1e-5, "{entry}");
+                assert!(entry.y < 0.0 && entry.y > -0.12, "{entry}");
+            }
+            k => panic!("{k:?}"),
+        });
+        // The same ball going wide of the goal is no shot.
+        let wide = (Vec2::new(-hx, -0.6) - from).normalize() * 2.0;
+        scene_with(from, wide, |s| assert!(matches!(keep(&cfg, s, &[]), Keeping::Position { .. })));
+    }
+
+    #[test]
+    fn a_slow_ball_in_our_box_is_cleared_away_from_our_goal() {
+        let cfg = GoalkeeperConfig::default();
+        let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
+        for y in [-0.2f32, 0.0, 0.3] {
+            scene_with(Vec2::new(-hx + 0.15, y), Vec2::ZERO, |s| match keep(&cfg, s, &[]) {
+                Keeping::Clear { target } => {
+                    assert!(target.x >= 0.0, "{target}");
+                    assert!(target.y * y >= 0.0, "to the ball's side: {target}");
+                }
+                k => panic!("{k:?}"),
+            });
+        }
+    }
+}

@@ -1,0 +1,388 @@
+//! The team (section 3): roles in a formation, the goalkeeper, the defenders, the attackers'
+//! decision-theoretic choice of the active agent and its action, and SPAR for the passive ones.
+//! Each tick [`Team::plan`] turns the world model into a task per robot; the skills carry the
+//! tasks out. Everything here is in the brain's frame (we attack +x, our goal at −x).
+//!
+//! - [`roles`]: formations and role assignment by T̂ (section 3; section 4's adaptive numbers).
+//! - [`goalkeeper`]: section 3.1.
+//! - [`defender`]: section 3.2, figure 3's decision tree.
+//! - [`action_selection`]: section 3.3.2, Table 1.
+//! - [`spar`]: section 3.3.3.
+//! - [`angles`]: the open-angle geometry they share.
+//!
+//! The [`Variant`]s take ideas out, for ablation: `no-spar` (passive attackers hold formation
+//! places), `no-decision` (the attacker nearest the ball shoots; nobody passes), `cmu97` (both).
+
+pub mod action_selection;
+pub mod angles;
+pub mod defender;
+pub mod goalkeeper;
+pub mod roles;
+pub mod spar;
+
+pub use proto::msg::MAX_COMMANDS as MAX_ROBOTS;
+
+use self::{
+    action_selection::{Attacker, Choice, SelectionConfig},
+    defender::DefenderConfig,
+    goalkeeper::GoalkeeperConfig,
+    roles::{Role, RolesConfig},
+    spar::SparConfig,
+};
+use crate::{
+    control::motion::{self, Facing, MotionConfig, Pose},
+    filter::ball::Trajectory,
+    geom::{FieldGeometry, RobotModel, Vec2},
+    skills::Task,
+    world::RobotBelief,
+};
+
+/// Which team plays: the full team of section 3, or one with ideas taken out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Variant {
+    /// No strategy: every robot does the task it is given (the ball chased by default).
+    None,
+    /// Roles, goalkeeper, defenders, decision-theoretic action selection and SPAR.
+    #[default]
+    Full,
+    /// Passive attackers hold fixed formation places instead of SPAR's.
+    NoSpar,
+    /// The attacker nearest the ball (by T̂) shoots; no passes.
+    NoDecision,
+    /// Both taken out: CMUnited-97's active/passive team.
+    Cmu97,
+}
+
+impl Variant {
+    /// Every variant by name.
+    pub const NAMES: [(&'static str, Self); 5] = [
+        ("none", Self::None),
+        ("full", Self::Full),
+        ("no-spar", Self::NoSpar),
+        ("no-decision", Self::NoDecision),
+        ("cmu97", Self::Cmu97),
+    ];
+
+    /// The variant called `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::NAMES.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
+    }
+
+    /// Its name.
+    pub fn name(&self) -> &'static str {
+        Self::NAMES.iter().find(|(_, v)| v == self).map_or("full", |(n, _)| n)
+    }
+
+    fn spar(&self) -> bool {
+        matches!(self, Self::Full | Self::NoDecision)
+    }
+
+    fn decision(&self) -> bool {
+        matches!(self, Self::Full | Self::NoSpar)
+    }
+}
+
+/// The strategy's configuration: the variant and every idea's named values.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StrategyConfig {
+    /// Which team plays.
+    pub variant: Variant,
+    /// Formations and role assignment.
+    pub roles: RolesConfig,
+    /// Section 3.1.
+    pub goalkeeper: GoalkeeperConfig,
+    /// Section 3.2.
+    pub defender: DefenderConfig,
+    /// Section 3.3.2.
+    pub selection: SelectionConfig,
+    /// Section 3.3.3.
+    pub spar: SparConfig,
+}
+
+/// Formation places of passive attackers when SPAR is off, as fractions of the half length and
+/// half width (brain frame), taken in order.
+pub const HOLD_PLACES: [(f32, f32); 4] = [(0.35, 0.45), (0.35, -0.45), (0.65, 0.0), (0.0, 0.0)];
+
+/// What the strategy sees in one tick (brain frame).
+#[derive(Debug, Clone, Copy)]
+pub struct Scene<'a> {
+    /// The ball now, m.
+    pub ball: Vec2,
+    /// Its velocity, m/s.
+    pub ball_velocity: Vec2,
+    /// Its predicted path (the ball filter's, walls included), if seen.
+    pub trajectory: Option<&'a Trajectory>,
+    /// Our robots.
+    pub ours: &'a [RobotBelief],
+    /// Theirs (positions).
+    pub theirs: &'a [Vec2],
+    /// The field.
+    pub field: &'a FieldGeometry,
+    /// Our robots' body.
+    pub robot: &'a RobotModel,
+    /// The motion controller (for T̂).
+    pub motion: &'a MotionConfig,
+    /// The ball's radius, m.
+    pub ball_radius_m: f32,
+    /// Our goals less theirs.
+    pub score_diff: i32,
+}
+
+impl Scene<'_> {
+    fn pose(r: &RobotBelief) -> Pose {
+        Pose { position: r.position, heading: r.heading, reversing: false }
+    }
+}
+
+/// One robot's part this tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plan {
+    /// Our robot.
+    pub id: u8,
+    /// Its role.
+    pub role: Role,
+    /// Its task.
+    pub task: Task,
+}
+
+/// The plan of one tick, a robot each.
+pub type Plans = heapless::Vec<Plan, MAX_ROBOTS>;
+
+/// The team's memory from tick to tick (for hysteresis): each robot's role and SPAR place, and
+/// the action chosen.
+#[derive(Debug, Clone, Default)]
+pub struct Team {
+    roles: heapless::Vec<(u8, Role), MAX_ROBOTS>,
+    places: heapless::Vec<(u8, Vec2), MAX_ROBOTS>,
+    choice: Option<Choice>,
+}
+
+impl Team {
+    /// The action chosen on the last tick (section 3.3.2), if any.
+    pub fn choice(&self) -> Option<Choice> {
+        self.choice
+    }
+
+    /// Robot `id`'s role on the last tick.
+    pub fn role(&self, id: u8) -> Option<Role> {
+        self.roles.iter().find(|(i, _)| *i == id).map(|(_, r)| *r)
+    }
+
+    /// One tick of the team: a plan for each robot of `scene.ours`, robots with a `pinned`
+    /// role keeping it.
+    pub fn plan(&mut self, cfg: &StrategyConfig, scene: &Scene, pinned: &[(u8, Role)]) -> Plans {
+        let mut plans = Plans::new();
+        if cfg.variant == Variant::None {
+            return plans;
+        }
+        let roles = self.assign_roles(cfg, scene, pinned);
+        let defenders: heapless::Vec<&RobotBelief, MAX_ROBOTS> =
+            scene.ours.iter().zip(&roles).filter(|(_, r)| **r == Role::Defender).map(|(b, _)| b).collect();
+        let attackers: heapless::Vec<Attacker, MAX_ROBOTS> = scene
+            .ours
+            .iter()
+            .zip(&roles)
+            .filter(|(_, r)| **r == Role::Attacker)
+            .map(|(b, _)| Attacker { id: b.id, pose: Scene::pose(b) })
+            .collect();
+        let choice = self.choose(cfg, scene, &attackers);
+        self.choice = choice;
+        let mut placed: heapless::Vec<Vec2, MAX_ROBOTS> = heapless::Vec::new();
+        let mut new_places: heapless::Vec<(u8, Vec2), MAX_ROBOTS> = heapless::Vec::new();
+        let mut passive = 0;
+        for (r, role) in scene.ours.iter().zip(roles.iter().copied()) {
+            let task = match role {
+                Role::Goalkeeper => {
+                    let blockers: heapless::Vec<Vec2, MAX_ROBOTS> =
+                        defenders.iter().map(|d| d.position).collect();
+                    goalkeeper::keep(&cfg.goalkeeper, scene, &blockers).task()
+                }
+                Role::Defender => {
+                    let index = defenders.iter().position(|d| d.id == r.id).unwrap_or(0);
+                    defender::defend(&cfg.defender, scene, r.id, r.position, index, defenders.len())
+                        .task(scene)
+                }
+                Role::Attacker => match choice {
+                    Some(Choice::Shoot { by }) if by == r.id => {
+                        Task::Shoot { target: action_selection::shot_target(scene, scene.ball) }
+                    }
+                    Some(Choice::Pass { from, to }) if from == r.id => {
+                        let to = scene.ours.iter().find(|o| o.id == to).map_or(scene.ball, |o| o.position);
+                        Task::Shoot { target: to }
+                    }
+                    _ => {
+                        let face = |p: Vec2| {
+                            let d = scene.ball - p;
+                            d.y.atan2(d.x)
+                        };
+                        let at = match choice {
+                            // The receiver waits where it is, facing the ball.
+                            Some(Choice::Pass { to, .. }) if to == r.id => r.position,
+                            _ if cfg.variant.spar() => {
+                                let previous = self.places.iter().find(|(i, _)| *i == r.id).map(|(_, p)| *p);
+                                let s = spar::Spar { config: &cfg.spar, scene, me: r.id, placed: &placed };
+                                s.solve(previous).unwrap_or(r.position)
+                            }
+                            _ => {
+                                let (fx, fy) = HOLD_PLACES[passive % HOLD_PLACES.len()];
+                                Vec2::new(fx * scene.field.half_length(), fy * scene.field.half_width())
+                            }
+                        };
+                        passive += 1;
+                        let _ = placed.push(at);
+                        let _ = new_places.push((r.id, at));
+                        Task::Goto { target: at, heading: face(at) }
+                    }
+                },
+            };
+            let _ = plans.push(Plan { id: r.id, role, task });
+        }
+        self.places = new_places;
+        self.roles = plans.iter().map(|p| (p.id, p.role)).collect();
+        plans
+    }
+
+    fn assign_roles(
+        &self,
+        cfg: &StrategyConfig,
+        scene: &Scene,
+        pinned: &[(u8, Role)],
+    ) -> heapless::Vec<Role, MAX_ROBOTS> {
+        let n = scene.ours.len().min(MAX_ROBOTS);
+        let ball_x = scene.ball.x / scene.field.half_length();
+        let formation = roles::formation(&cfg.roles, n, ball_x, scene.score_diff);
+        let gk = &cfg.goalkeeper;
+        let home = Vec2::new(goalkeeper::line_x(gk, scene), 0.0);
+        let across = core::f32::consts::FRAC_PI_2;
+        let block = defender::block_point(&cfg.defender, scene, 0, 1);
+        let costs: roles::Costs = scene
+            .ours
+            .iter()
+            .take(n)
+            .map(|r| {
+                let p = Scene::pose(r);
+                [
+                    motion::time_to(scene.motion, p, home, Some(across), Facing::Either),
+                    motion::time_to(scene.motion, p, block, None, Facing::Either),
+                    motion::time_to(scene.motion, p, scene.ball, None, Facing::Either),
+                ]
+            })
+            .collect();
+        let role_of = |id: u8, list: &[(u8, Role)]| list.iter().find(|(i, _)| *i == id).map(|(_, r)| *r);
+        let previous: heapless::Vec<Option<Role>, MAX_ROBOTS> =
+            scene.ours.iter().take(n).map(|r| role_of(r.id, &self.roles)).collect();
+        let pins: heapless::Vec<Option<Role>, MAX_ROBOTS> =
+            scene.ours.iter().take(n).map(|r| role_of(r.id, pinned)).collect();
+        roles::assign(&cfg.roles, &formation, &costs, &previous, &pins)
+    }
+
+    /// The active agent and its action: by Table 1's values (section 3.3.2), or, without the
+    /// decision, the attacker nearest the ball shooting. No one goes for a ball in our box (the
+    /// goalkeeper's).
+    fn choose(&self, cfg: &StrategyConfig, scene: &Scene, attackers: &[Attacker]) -> Option<Choice> {
+        if attackers.is_empty() || goalkeeper::in_box(&cfg.goalkeeper, scene, scene.ball) {
+            return None;
+        }
+        if cfg.variant.decision() {
+            let candidates = action_selection::candidates(&cfg.selection, scene, attackers);
+            return action_selection::select(&candidates, self.choice, cfg.selection.keep_bonus)
+                .map(|c| c.choice);
+        }
+        let goal = Vec2::new(scene.field.half_length(), 0.0);
+        let time = |a: &Attacker| action_selection::time_to_kick(scene, a.pose, goal);
+        let keep = |a: &Attacker| {
+            if self.choice == Some(Choice::Shoot { by: a.id }) { 1.0 / cfg.selection.keep_bonus } else { 1.0 }
+        };
+        attackers
+            .iter()
+            .min_by(|a, b| (time(a) * keep(a)).total_cmp(&(time(b) * keep(b))))
+            .map(|a| Choice::Shoot { by: a.id })
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// Runs `f` on a scene with the ball at `ball` moving at `velocity`, none of our robots, and
+    /// opponents at `theirs`, on the RoboCup-99 field.
+    pub fn scene_full(ball: Vec2, velocity: Vec2, theirs: &[Vec2], f: impl FnOnce(&Scene)) {
+        let field = FieldGeometry::ROBOCUP99;
+        let robot = RobotModel::CMUNITED99;
+        let motion = MotionConfig::default();
+        let s = Scene {
+            ball,
+            ball_velocity: velocity,
+            trajectory: None,
+            ours: &[],
+            theirs,
+            field: &field,
+            robot: &robot,
+            motion: &motion,
+            ball_radius_m: crate::geom::BallModel::GOLF.radius_m,
+            score_diff: 0,
+        };
+        f(&s);
+    }
+
+    /// [`scene_full`] without opponents.
+    pub fn scene_with(ball: Vec2, velocity: Vec2, f: impl FnOnce(&Scene)) {
+        scene_full(ball, velocity, &[], f);
+    }
+
+    fn belief(id: u8, x: f32, y: f32) -> RobotBelief {
+        RobotBelief {
+            id,
+            position: Vec2::new(x, y),
+            heading: 0.0,
+            velocity: Vec2::ZERO,
+            turn_rate: 0.0,
+            seen_at_s: 0.0,
+        }
+    }
+
+    #[test]
+    fn five_robots_play_one_goalkeeper_one_defender_and_attackers() {
+        let field = FieldGeometry::ROBOCUP99;
+        let robot = RobotModel::CMUNITED99;
+        let motion = MotionConfig::default();
+        let ours = [
+            belief(0, -1.2, 0.0),
+            belief(1, -0.6, 0.1),
+            belief(2, 0.2, 0.3),
+            belief(3, 0.2, -0.3),
+            belief(4, 0.3, 0.1),
+        ];
+        let s = Scene {
+            ball: Vec2::new(0.4, 0.1),
+            ball_velocity: Vec2::ZERO,
+            trajectory: None,
+            ours: &ours,
+            theirs: &[Vec2::new(0.9, 0.0)],
+            field: &field,
+            robot: &robot,
+            motion: &motion,
+            ball_radius_m: crate::geom::BallModel::GOLF.radius_m,
+            score_diff: 0,
+        };
+        let mut team = Team::default();
+        let cfg = StrategyConfig::default();
+        let plans = team.plan(&cfg, &s, &[]);
+        let role = |id: u8| plans.iter().find(|p| p.id == id).map(|p| p.role);
+        assert_eq!(role(0), Some(Role::Goalkeeper));
+        assert_eq!(role(1), Some(Role::Defender));
+        let active = team.choice().expect("an action").active();
+        assert!([2, 3, 4].contains(&active), "{active}");
+        let shooters = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).count();
+        assert_eq!(shooters, 1, "one active agent: {plans:?}");
+        // The ablations: without the decision the attacker nearest the ball shoots.
+        let plans = Team::default().plan(&StrategyConfig { variant: Variant::Cmu97, ..cfg }, &s, &[]);
+        assert!(plans.iter().any(|p| p.id == 4 && matches!(p.task, Task::Shoot { .. })), "{plans:?}");
+        // A pinned role is kept.
+        let plans = Team::default().plan(&cfg, &s, &[(4, Role::Goalkeeper)]);
+        assert_eq!(plans.iter().find(|p| p.id == 4).map(|p| p.role), Some(Role::Goalkeeper));
+        assert_eq!(plans.iter().filter(|p| p.role == Role::Goalkeeper).count(), 1, "{plans:?}");
+    }
+}
