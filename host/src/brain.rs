@@ -209,6 +209,8 @@ pub struct Brain {
     trajectory: Trajectory,
     /// The team's state (roles, SPAR places, the action chosen).
     team: Team,
+    /// Where the ball was last seen, and when (s).
+    last_ball: Option<(Vec2, f64)>,
 }
 
 impl Default for Brain {
@@ -229,6 +231,7 @@ impl Brain {
             output: TickOutput::default(),
             trajectory: Trajectory::default(),
             team: Team::default(),
+            last_ball: None,
         }
     }
 
@@ -366,6 +369,9 @@ impl Brain {
         };
         self.world.update(frame, self.config.team, self.attack_sign);
         let now = self.world.now_s;
+        if let Some(b) = self.world.ball {
+            self.last_ball = Some((b, now));
+        }
         self.output.commands.t_s = now;
         let dt = self.last_now_s.map_or(1.0 / 60.0, |t| (now - t).clamp(0.0, 0.2)) as f32;
         self.last_now_s = Some(now);
@@ -417,7 +423,7 @@ impl Brain {
     /// and the ball is seen.
     fn plan(&mut self, game: &GameState, trajectory: Option<&Trajectory>) -> Plans {
         let c = &self.config;
-        let (Some(ball), false) = (self.world.ball, c.strategy.variant == Variant::None) else {
+        let (Some(ball), false) = (self.play_ball(true), c.strategy.variant == Variant::None) else {
             return Plans::new();
         };
         let ours: heapless::Vec<RobotBelief, MAX_ROBOTS> = self
@@ -434,7 +440,7 @@ impl Brain {
         let score_diff = if c.team == TeamColor::Yellow { yellow - blue } else { blue - yellow };
         let scene = Scene {
             ball,
-            ball_velocity: self.world.ball_velocity,
+            ball_velocity: if self.world.ball.is_some() { self.world.ball_velocity } else { Vec2::ZERO },
             trajectory,
             ours: &ours,
             theirs: &self.world.theirs,
@@ -447,16 +453,35 @@ impl Brain {
         self.team.plan(&c.strategy, &scene, &pinned)
     }
 
-    /// Every robot but `id`, as obstacles.
-    fn obstacles(&self, id: u8) -> heapless::Vec<Obstacle, MAX_OBSTACLES> {
+    /// The ball the robots play: the world model's, or, for the strategy's tasks (`planned`),
+    /// where it was last seen within [`StrategyConfig::ball_memory_s`] (a ball hidden under a
+    /// robot is still there).
+    fn play_ball(&self, planned: bool) -> Option<Vec2> {
+        let memory = f64::from(self.config.strategy.ball_memory_s);
+        self.world.ball.or_else(|| {
+            self.last_ball.filter(|(_, t)| planned && self.world.now_s - t <= memory).map(|(b, _)| b)
+        })
+    }
+
+    /// Every robot but `id`, as obstacles. `contest`: the robot is going for the ball, so
+    /// opponents are kept off only as far as bodies touching (and not slowed near): a ball an
+    /// opponent is at must still be won.
+    fn obstacles(&self, id: u8, contest: bool) -> heapless::Vec<Obstacle, MAX_OBSTACLES> {
         let radius = 2.0 * self.config.robot.radius_m() + self.config.motion.obstacle_clearance_m;
-        self.world
-            .ours
-            .iter()
-            .filter(|o| o.id != id)
-            .map(|o| o.position)
-            .chain(self.world.theirs.iter().copied())
-            .map(|centre| Obstacle { centre, radius, slow_near: true })
+        let touching = 2.0 * self.config.robot.half_size_m;
+        let ours = self.world.ours.iter().filter(|o| o.id != id).map(|o| Obstacle {
+            centre: o.position,
+            radius,
+            slow_near: true,
+        });
+        let theirs = self.world.theirs.iter().map(|&centre| {
+            if contest {
+                Obstacle { centre, radius: touching, slow_near: false }
+            } else {
+                Obstacle { centre, radius, slow_near: true }
+            }
+        });
+        ours.chain(theirs)
             // More robots than the list holds: the nearest ones in the list come first anyway
             // in a real match (ten robots); the rest are not steered round.
             .take(MAX_OBSTACLES - 1)
@@ -476,7 +501,24 @@ impl Brain {
         let c = &self.config;
         let reversing = slot.last.left + slot.last.right < 0.0;
         let pose = Pose { position: r.position, heading: r.heading, reversing };
-        let obstacles = self.obstacles(r.id);
+        let contest = !report && matches!(slot.task, Task::Shoot { .. });
+        let mut obstacles = self.obstacles(r.id, contest);
+        let ball = self.play_ball(!report);
+        // A cover is a goto that keeps off the ball from its upfield side (never pushing it
+        // towards our goal).
+        let task = match slot.task {
+            Task::Cover { target, heading } => {
+                if let Some(b) = ball
+                    && r.position.x > b.x
+                {
+                    let radius =
+                        c.robot.half_size_m + c.world.ball.radius_m + c.skills.shoot.ball_clearance_m;
+                    let _ = obstacles.push(Obstacle { centre: b, radius, slow_near: false });
+                }
+                Task::Goto { target, heading }
+            }
+            t => t,
+        };
         let cx = Context {
             motion: &c.motion,
             robot: &c.robot,
@@ -488,8 +530,9 @@ impl Brain {
         };
         let skills = c.skills;
         let mut goto_state = None;
-        let (action, t_star, task, note) = match slot.task {
-            Task::Stop => (Action::STILL, slot.t_star, slot.task, None),
+        let (action, t_star, task, note) = match task {
+            // (A cover was turned into its goto above.)
+            Task::Stop | Task::Cover { .. } => (Action::STILL, slot.t_star, slot.task, None),
             Task::Goto { target, heading } if !(target.is_finite() && heading.is_finite()) => {
                 (Action::STILL, slot.t_star, Task::Stop, Some(Note::TaskRefused { id: r.id }))
             }
@@ -541,15 +584,49 @@ impl Brain {
             Task::Shoot { target } if !target.is_finite() => {
                 (Action::STILL, slot.t_star, Task::Stop, Some(Note::TaskRefused { id: r.id }))
             }
-            Task::Shoot { target } => match self.world.ball {
+            Task::Shoot { target } => match ball {
                 Some(ball) => (
-                    skills::shoot::shoot(&cx, &skills.shoot, pose, r.turn_rate, ball, target, obstacles),
+                    {
+                        let near = skills.shoot.pressed_within_m;
+                        let pressed = self.world.theirs.iter().any(|o| (*o - ball).length() < near);
+                        // A moving ball is met where the robot can get to it (section 2.3).
+                        let moving = !report
+                            && self.world.ball.is_some()
+                            && self.world.ball_velocity.length() > skills.shoot.meet_above_m_s;
+                        let meet = match trajectory {
+                            Some(traj) if moving => {
+                                skills::intercept::interception(&cx, &skills.intercept, traj, pose)
+                                    .arrive_in_s
+                                    .map_or(ball, |t| traj.at(f64::from(t)).position)
+                            }
+                            _ => ball,
+                        };
+                        skills::shoot::shoot(
+                            &cx,
+                            &skills.shoot,
+                            pose,
+                            r.turn_rate,
+                            ball,
+                            meet,
+                            target,
+                            obstacles,
+                            pressed,
+                        )
+                    },
                     slot.t_star,
                     slot.task,
                     None,
                 ),
                 None => (Action::STILL, slot.t_star, slot.task, None),
             },
+        };
+        // The strategy's robots kick a ball that comes onto their kicker whatever they are doing,
+        // when the kick is safe.
+        let action = match (action.kick, ball) {
+            (None, Some(b)) if !report && task != Task::Stop => {
+                Action { kick: skills::shoot::snap_kick(&cx, &skills.shoot, pose, r.turn_rate, b), ..action }
+            }
+            _ => action,
         };
         if let Some(n) = note {
             self.output.note(n);

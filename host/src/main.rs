@@ -144,6 +144,10 @@ struct TournamentArgs {
     /// Write a chart of the goal difference per match (SVG).
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Our brain's configuration (TOML; keys left out keep their defaults; the variant given
+    /// by --us replaces its strategy.variant).
+    #[arg(long)]
+    config: Option<PathBuf>,
 }
 
 /// What our brain sees on the simulator.
@@ -281,7 +285,9 @@ mod play {
             s.config.seed = seed;
         }
         let started = Instant::now();
-        let mut lp = SimLoop::from_scenario(&s, BrainConfig::default());
+        let mut lp = SimLoop::from_scenario(&s, BrainConfig::default())
+            .map_err(anyhow::Error::msg)
+            .context("scenario refused")?;
         if trace {
             lp = lp.with_trace();
         }
@@ -376,6 +382,14 @@ mod play {
             preset: (a.preset.clone(), field),
             jobs: a.jobs.unwrap_or(cores),
             shard,
+            brain: match &a.config {
+                Some(path) => {
+                    let text = std::fs::read_to_string(path)
+                        .with_context(|| format!("cannot read {}", path.display()))?;
+                    BrainConfig::from_toml(&text).with_context(|| format!("{}", path.display()))?
+                }
+                None => BrainConfig::default(),
+            },
         };
         cfg.check().map_err(anyhow::Error::msg)?;
         let mine = (0..cfg.matches).filter(|i| i % shard.1 == shard.0).count() as u64;

@@ -57,6 +57,7 @@ struct RobotSpec {
     id: u8,
     pose: [f32; 3],
     task: Option<TaskSpec>,
+    role: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -84,6 +85,7 @@ struct ScenarioFile {
     seed: u64,
     opponent: Option<String>,
     our_team: Option<String>,
+    strategy: Option<String>,
     field: Option<FieldSpec>,
     ball: BallSpec,
     #[serde(rename = "match")]
@@ -109,6 +111,11 @@ pub struct Scenario {
     pub referee: Option<RefereeConfig>,
     /// Tasks of our robots, by id.
     pub tasks: Vec<(u8, TaskSpec)>,
+    /// The team strategy our robots without a task play (the host names them: `full`, …);
+    /// `None`: robots without a task chase the ball.
+    pub strategy: Option<String>,
+    /// Roles pinned on our robots, by id (the host names them: `goalie`, …).
+    pub roles: Vec<(u8, String)>,
 }
 
 fn team(name: &str, key: &str) -> Result<TeamColor, ScenarioError> {
@@ -191,6 +198,7 @@ impl Scenario {
 
         let mut robots: Vec<RobotSetup> = Vec::new();
         let mut tasks = Vec::new();
+        let mut roles = Vec::new();
         for (i, r) in file.robots.iter().enumerate() {
             let key = format!("robots[{i}]");
             let t = team(&r.team, &format!("{key}.team"))?;
@@ -218,6 +226,20 @@ impl Scenario {
                 check_task(&key, &task)?;
                 tasks.push((r.id, task));
             }
+            if let Some(role) = &r.role {
+                if t != our_team {
+                    return err(format!("{key}.role: only our team's robots ({our_team:?}) take roles"));
+                }
+                if r.task.is_some() {
+                    return err(format!("{key}: a robot takes a task or a role, not both"));
+                }
+                if file.strategy.is_none() {
+                    return err(format!(
+                        "{key}.role = \"{role}\": roles need a strategy (strategy = \"full\")"
+                    ));
+                }
+                roles.push((r.id, role.clone()));
+            }
             robots.push(RobotSetup { team: t, id: r.id, x, y, heading: heading_deg.to_radians() });
         }
         let setup = Setup {
@@ -225,7 +247,17 @@ impl Scenario {
             ball_velocity: (b.velocity[0], b.velocity[1]),
             robots,
         };
-        Ok(Self { config, setup, duration_s, our_team, opponent, referee, tasks })
+        Ok(Self {
+            config,
+            setup,
+            duration_s,
+            our_team,
+            opponent,
+            referee,
+            tasks,
+            strategy: file.strategy,
+            roles,
+        })
     }
 }
 

@@ -76,7 +76,7 @@ id = 0
 pose = [0.5, 0.2, 0.0]
 "#;
     let s = Scenario::parse(text).expect("valid: the field check is the robot's, not the file's");
-    let mut lp = host::simulation::SimLoop::from_scenario(&s, BrainConfig::default());
+    let mut lp = host::simulation::SimLoop::from_scenario(&s, BrainConfig::default()).expect("scenario");
     lp.run_until(s.duration_s);
     let adjusted = lp.events.iter().find_map(|e| match e {
         Event::Brain(host::brain::Note::TargetAdjusted { used, .. }) => Some(*used),

@@ -17,7 +17,7 @@ fn scenario(name: &str) -> Scenario {
 
 /// Hash of every body's position and velocity bits after every step of `seconds`.
 fn trajectory_hash(s: &Scenario, seconds: f64) -> u64 {
-    let mut lp = SimLoop::from_scenario(s, BrainConfig::default());
+    let mut lp = SimLoop::from_scenario(s, BrainConfig::default()).expect("scenario");
     let mut h = DefaultHasher::new();
     while lp.sim.time() < seconds {
         lp.step();
@@ -268,4 +268,38 @@ fn rendering_changes_neither_the_radio_losses_nor_the_camera_noise() {
     assert!(plain.sent > 250 && plain.lost > 0, "too few sends or losses to tell: {plain:?}");
     assert_eq!(plain, with_pixels, "the radio's loss pattern changed when rendering was turned on");
     assert_eq!(camera_plain, camera_with_pixels, "the camera's noise changed when rendering was turned on");
+}
+
+#[test]
+fn a_scenario_hands_our_team_to_the_strategy_with_a_pinned_role() {
+    let text = |strategy: &str, role: &str| {
+        format!(
+            "duration_s = 3.0\nopponent = \"idle\"\nstrategy = \"{strategy}\"\n[ball]\nposition = [0.5, 0.2]\n\
+             [[robots]]\nteam = \"yellow\"\nid = 0\npose = [-1.2, 0.0, 0.0]\n\
+             [[robots]]\nteam = \"yellow\"\nid = 1\npose = [0.3, -0.4, 0.0]\nrole = \"{role}\"\n\
+             [[robots]]\nteam = \"yellow\"\nid = 2\npose = [-0.3, 0.3, 0.0]\n"
+        )
+    };
+    let s = Scenario::parse(&text("full", "goalie")).expect("scenario");
+    let mut lp = SimLoop::from_scenario(&s, BrainConfig::default()).expect("loop");
+    lp.run_until(s.duration_s);
+    // Robot 1 keeps goal though robot 0 stands nearer it; robot 0 plays another role.
+    let r1 = lp.sim.robot(TeamColor::Yellow, 1).expect("robot 1");
+    assert!(r1.x < -1.1, "the pinned goalie went to our goal: {r1:?}");
+    use host::strategy::roles::Role;
+    assert_eq!(lp.brain.team().role(1), Some(Role::Goalkeeper));
+    assert_ne!(lp.brain.team().role(0), Some(Role::Goalkeeper));
+    // Unknown names are refused, named.
+    let e = SimLoop::from_scenario(
+        &Scenario::parse(&text("fll", "goalie")).expect("parses"),
+        BrainConfig::default(),
+    )
+    .expect_err("unknown strategy");
+    assert!(e.contains("fll"), "{e}");
+    let e = SimLoop::from_scenario(
+        &Scenario::parse(&text("full", "keeper")).expect("parses"),
+        BrainConfig::default(),
+    )
+    .expect_err("unknown role");
+    assert!(e.contains("keeper"), "{e}");
 }

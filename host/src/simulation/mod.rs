@@ -30,6 +30,7 @@ use crate::{
         sink::{CommandSink, SinkError, SinkReport},
     },
     runtime,
+    strategy::{Variant, roles::Role},
     vision::{ColorCalibration, OwnedFrame, PixelFormat, Vision, VisionConfig, lut::SIM_CALIBRATION},
 };
 
@@ -246,8 +247,20 @@ impl SimLoop {
         crate::io::source::detect(vision, &frame, self.frames as u32).ok()
     }
 
-    /// A loop set up as a scenario says.
-    pub fn from_scenario(s: &Scenario, brain: BrainConfig) -> Self {
+    /// A loop set up as a scenario says: its strategy plays our robots without a task (none:
+    /// they chase the ball), with its roles pinned.
+    ///
+    /// # Errors
+    /// An unknown strategy or role name, named.
+    pub fn from_scenario(s: &Scenario, brain: BrainConfig) -> Result<Self, String> {
+        let mut brain = brain;
+        brain.strategy.variant = match s.strategy.as_deref() {
+            None => Variant::None,
+            Some(name) => Variant::from_name(name).ok_or_else(|| {
+                let names: Vec<&str> = Variant::NAMES.iter().map(|(n, _)| *n).collect();
+                format!("strategy = \"{name}\": expected one of {names:?}")
+            })?,
+        };
         let mut lp = Self::new(s.config, &s.setup, BrainConfig { team: s.our_team, ..brain });
         lp = lp.with_opponent(s.opponent);
         if let Some(r) = s.referee {
@@ -266,7 +279,20 @@ impl SimLoop {
             // A checked scenario has at most five robots a team, well within the brain's room.
             let _ = lp.brain.set_task(id, task);
         }
-        lp
+        for (id, name) in &s.roles {
+            let role = match name.as_str() {
+                "goalie" | "goalkeeper" => Role::Goalkeeper,
+                "defender" => Role::Defender,
+                "attacker" => Role::Attacker,
+                other => {
+                    return Err(format!(
+                        "robot {id}: role = \"{other}\": expected \"goalie\", \"defender\" or \"attacker\""
+                    ));
+                }
+            };
+            let _ = lp.brain.set_role(*id, role);
+        }
+        Ok(lp)
     }
 
     /// +1 when `team` attacks the goal at +x (the referee's say, or yellow +x without one).

@@ -72,6 +72,9 @@ pub struct TournamentConfig {
     pub jobs: usize,
     /// Only matches with i mod K = I: (I, K).
     pub shard: (u64, u64),
+    /// The brain of our side when it is a variant (the variant replaces its
+    /// `strategy.variant`); the other side's brain, if a variant, plays the defaults.
+    pub brain: BrainConfig,
 }
 
 impl TournamentConfig {
@@ -351,8 +354,8 @@ pub fn plot(out: &TournamentOut, path: &std::path::Path) -> Result<(), String> {
     Ok(())
 }
 
-fn brain_for(variant: Variant) -> BrainConfig {
-    let mut c = BrainConfig::default();
+fn brain_for(base: BrainConfig, variant: Variant) -> BrainConfig {
+    let mut c = base;
     c.strategy.variant = variant;
     c
 }
@@ -368,6 +371,7 @@ pub fn play_match(cfg: &TournamentConfig, i: u64) -> MatchOut {
     };
     let sim_config = SimConfig { seed, field: cfg.preset.1, ..SimConfig::default() };
     // The loop's own brain is ours when we are a variant, else theirs.
+    let theirs = BrainConfig::default();
     let (primary, other, primary_is_us) = match (cfg.us.1, cfg.them.1) {
         (Side::Variant(v), other) => (v, other, true),
         (other, Side::Variant(v)) => (v, other, false),
@@ -375,10 +379,11 @@ pub fn play_match(cfg: &TournamentConfig, i: u64) -> MatchOut {
         (Side::Sim(_), Side::Sim(_)) => (Variant::Full, cfg.them.1, true),
     };
     let primary_colour = if primary_is_us { us_colour } else { us_colour.opponent() };
-    let config = BrainConfig { team: primary_colour, ..brain_for(primary) };
+    let (base, other_base) = if primary_is_us { (cfg.brain, theirs) } else { (theirs, cfg.brain) };
+    let config = BrainConfig { team: primary_colour, ..brain_for(base, primary) };
     let mut lp = SimLoop::new(sim_config, &demo::match_setup(cfg.robots), config);
     lp = match other {
-        Side::Variant(v) => lp.with_rival_brain(brain_for(v)),
+        Side::Variant(v) => lp.with_rival_brain(brain_for(other_base, v)),
         Side::Sim(o) => lp.with_opponent(o),
     };
     lp = lp.with_referee(rules);
@@ -459,6 +464,7 @@ mod tests {
             preset: ("robocup99".into(), FieldGeometry::ROBOCUP99),
             jobs: 2,
             shard: (0, 1),
+            brain: BrainConfig::default(),
         }
     }
 

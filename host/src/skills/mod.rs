@@ -36,6 +36,14 @@ pub enum Task {
     },
     /// Intercept the ball (section 2.3).
     Intercept,
+    /// Drive to a pose without pushing the ball towards our goal: from the ball's upfield side
+    /// (farther from our goal than the ball) the ball is an obstacle to go round.
+    Cover {
+        /// Target position, m.
+        target: Vec2,
+        /// Target heading, rad.
+        heading: f32,
+    },
     /// Get behind the ball and kick it towards `target`.
     Shoot {
         /// Where the kick aims, m.

@@ -49,6 +49,25 @@ pub struct ShootConfig {
     pub kick_horizon_s: f32,
     /// A robot turning faster than this does not kick, rad/s.
     pub max_kick_turn_rate_rad_s: f32,
+    /// Pressed (an opponent this near the ball, m), a robot with the ball on its kicker kicks
+    /// it wherever it faces, when that kick is allowed, rather than line up on the aim.
+    pub pressed_within_m: f32,
+    /// Pressed, the lined-up robot drives in at this speed, m/s.
+    pub pressed_m_s: f32,
+    /// A ball faster than this is met where it will be, not where it is, m/s.
+    pub meet_above_m_s: f32,
+    /// Pressed, a robot this near the ball on its goal side (within 45° of the aim line) drives
+    /// straight into it, m.
+    pub tackle_within_m: f32,
+    /// A snap kick is not fired by a robot turning faster than this, rad/s (looser than an aimed
+    /// shot's gate: a snap kick need only go upfield).
+    pub snap_max_turn_rate_rad_s: f32,
+    /// A kicked ball predicted to come back through our half faster than this is a danger to
+    /// our goal (the kick is not fired), m/s.
+    pub rollback_danger_m_s: f32,
+    /// A snap kick takes a ball within this fraction of the half size of the face's middle
+    /// (the kicker plate covers the middle 80 %).
+    pub snap_lateral: f32,
 }
 
 impl Default for ShootConfig {
@@ -68,6 +87,13 @@ impl Default for ShootConfig {
             kicker_reach_m: 0.005,
             kick_horizon_s: 3.0,
             max_kick_turn_rate_rad_s: 1.5,
+            pressed_within_m: 0.25,
+            pressed_m_s: 1.5,
+            meet_above_m_s: 0.3,
+            tackle_within_m: 0.35,
+            rollback_danger_m_s: 1.0,
+            snap_max_turn_rate_rad_s: 4.0,
+            snap_lateral: 0.7,
         }
     }
 }
@@ -104,28 +130,94 @@ pub fn aim(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> Vec2 {
 }
 
 /// One tick of shooting the ball at `ball` towards `target` for a robot at `pose`, past
-/// `obstacles` (the other robots).
+/// `obstacles` (the other robots), meeting it at `meet` (where a moving ball will be when the
+/// robot gets there, section 2.3; the ball itself when it rests). `pressed`: an opponent is within
+/// [`ShootConfig::pressed_within_m`] of the ball, so a ball on the kicker is kicked at once
+/// wherever the robot faces, if that kick is allowed (it never goes towards our goal).
+#[allow(clippy::too_many_arguments)]
 pub fn shoot(
     cx: &Context,
     cfg: &ShootConfig,
     pose: Pose,
     turn_rate: f32,
     ball: Vec2,
+    meet: Vec2,
+    target: Vec2,
+    obstacles: heapless::Vec<Obstacle, MAX_OBSTACLES>,
+    pressed: bool,
+) -> Action {
+    let action = steer(cx, cfg, pose, turn_rate, ball, meet, target, obstacles, pressed);
+    if !pressed || action.kick.is_some() {
+        return action;
+    }
+    Action { kick: snap_kick(cx, cfg, pose, turn_rate, ball), ..action }
+}
+
+/// A kick for a ball on the kicker now, wherever the robot faces, when that kick is allowed
+/// (its path goes into their goal or ends in their half; never towards ours): for a robot under
+/// pressure, or one that meets the ball while doing something else.
+pub fn snap_kick(cx: &Context, cfg: &ShootConfig, pose: Pose, turn_rate: f32, ball: Vec2) -> Option<f32> {
+    let facing = Vec2::new(pose.heading.cos(), pose.heading.sin());
+    let to_ball = ball - pose.position;
+    let along = to_ball.dot(facing);
+    let lateral = (to_ball - facing * along).length();
+    let lead = cfg.kicker_reach_m + cfg.approach_m_s * cx.command_latency_s;
+    let on_kicker =
+        along > 0.0 && along <= cx.contact_m() + lead && lateral < cfg.snap_lateral * cx.robot.half_size_m;
+    let at_kick = pose.heading + turn_rate * cx.command_latency_s;
+    let steady = turn_rate.abs() <= cfg.snap_max_turn_rate_rad_s;
+    if !(on_kicker && steady) {
+        return None;
+    }
+    strength(cx, cfg, ball, Vec2::new(at_kick.cos(), at_kick.sin()), 0.0)
+}
+
+/// Kick strengths tried, strongest first: a kick too strong to be allowed (it would come back
+/// fast through our half off their end wall) may be allowed softer.
+pub const KICK_STRENGTHS: [f32; 3] = [1.0, 0.7, 0.45];
+
+/// The strongest of [`KICK_STRENGTHS`] whose kick of the ball at `ball` along `direction` (the
+/// robot moving at `speed` m/s behind it) is allowed, a slow roll back through our half
+/// counting as safe (see [`ShootConfig::rollback_danger_m_s`]); `None` when none is.
+fn strength(cx: &Context, cfg: &ShootConfig, ball: Vec2, direction: Vec2, speed: f32) -> Option<f32> {
+    KICK_STRENGTHS
+        .into_iter()
+        .find(|s| kick_allowed(cx, cfg, ball, direction * (cx.robot.kick_speed_m_s * s + speed), true))
+}
+
+/// [`shoot`] without the pressed kick: lining up on the aim and kicking when lined up; pressed,
+/// the lined-up robot drives into the ball at the pressed speed (an opponent pushing the ball
+/// the other way must be pushed back).
+#[allow(clippy::too_many_arguments)]
+fn steer(
+    cx: &Context,
+    cfg: &ShootConfig,
+    pose: Pose,
+    turn_rate: f32,
+    ball: Vec2,
+    meet: Vec2,
     target: Vec2,
     mut obstacles: heapless::Vec<Obstacle, MAX_OBSTACLES>,
+    pressed: bool,
 ) -> Action {
     let contact = cx.contact_m();
     let standoff = contact + cfg.standoff_gap_m;
     let half_size = cx.robot.half_size_m;
-    let aim = aim(cx, cfg, ball, target);
+    let aim = aim(cx, cfg, meet, target);
     let aim_angle = aim.y.atan2(aim.x);
     let facing = Vec2::new(pose.heading.cos(), pose.heading.sin());
-    let to_ball = ball - pose.position;
+    let to_ball = meet - pose.position;
     let along = to_ball.dot(aim);
     let lateral = (to_ball - aim * along).length();
     let lined_up = facing.dot(aim) > cfg.alignment_rad.cos()
         && along > 0.0
         && lateral < cfg.lined_up_lateral * half_size;
+    if pressed && !lined_up && along > 0.0 && along < cfg.tackle_within_m && lateral < along {
+        // Pressed, and on the ball's goal side: no time to line up; drive into the ball (a
+        // snap kick clears it once it is on the kicker).
+        let goal = Goal { target: ball, heading: None, arrive_in_s: Some(0.0), facing: Facing::Forward };
+        return Action::drive(cx.drive(pose, &goal, &[]));
+    }
     if !lined_up
         && along > 0.0
         && along < standoff + cfg.turn_in_place_depth_m
@@ -147,7 +239,7 @@ pub fn shoot(
             });
         }
         let goal = Goal {
-            target: ball - aim * standoff,
+            target: meet - aim * standoff,
             heading: Some(aim_angle),
             arrive_in_s: None,
             facing: Facing::Forward,
@@ -156,21 +248,23 @@ pub fn shoot(
     }
     // Lined up: roll in at the shot speed and fire a little before contact, early enough for
     // the latency of the radio and of the firmware's tick, during which the robot closes the gap.
-    let speed = cfg.approach_m_s;
+    let speed = if pressed { cfg.pressed_m_s } else { cfg.approach_m_s };
     let goal = Goal {
-        target: ball + aim * cfg.follow_through_m,
+        target: meet + aim * cfg.follow_through_m,
         heading: Some(aim_angle),
         arrive_in_s: Some(cfg.follow_through_m / speed),
         facing: Facing::Forward,
     };
     let lead = cfg.kicker_reach_m + speed * cx.command_latency_s;
-    let on_kicker = along <= contact + lead;
+    // Fired on the ball where it is now, wherever it was to be met.
+    let now = (ball - pose.position).dot(aim);
+    let on_kicker = now <= contact + lead && (now > 0.0 || meet == ball);
     // The kick leaves along the heading the robot will have when the command acts, which a
     // turning robot has not yet: a robot turning fast does not kick.
     let steady = turn_rate.abs() <= cfg.max_kick_turn_rate_rad_s;
     let at_kick = pose.heading + turn_rate * cx.command_latency_s;
     let leaving = Vec2::new(at_kick.cos(), at_kick.sin()) * (cx.robot.kick_speed_m_s + speed);
-    let kick = (on_kicker && steady && kick_allowed(cx, cfg, ball, leaving)).then_some(1.0);
+    let kick = (on_kicker && steady && kick_allowed(cx, cfg, ball, leaving, false)).then_some(1.0);
     Action { wheels: cx.drive(pose, &goal, &[]), kick }
 }
 
@@ -209,7 +303,10 @@ pub enum KickEnd {
 
 /// The path of a ball at `ball` leaving at `velocity` (m/s), by the ball filter's rolling model
 /// with its wall bounces, to where it ends within the horizon.
-pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2) -> KickEnd {
+///
+/// A ball coming back through our half counts as [`KickEnd::Ours`] when faster than
+/// `danger_m_s` there (0: always).
+pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, danger_m_s: f32) -> KickEnd {
     const STEP_S: f64 = 0.02;
     let mut s = BallState { position: ball, velocity, t: 0.0 };
     let steps = (f64::from(cfg.kick_horizon_s) / STEP_S).ceil() as u32;
@@ -218,9 +315,15 @@ pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2) -> 
         match cx.field.goal_side(s.position.x, s.position.y) {
             Some(side) if side > 0.0 => return KickEnd::Theirs,
             Some(_) => return KickEnd::Ours,
-            // Back through our half towards our goal (off their end wall, say): a danger
-            // whether or not it gets there.
-            None if s.position.x < 0.0 && s.velocity.x < 0.0 && velocity.x > 0.0 => return KickEnd::Ours,
+            // Back through our half towards our goal, fast (off their end wall, say): a danger
+            // whether or not it gets there. A slow one is a clear that came back.
+            None if s.position.x < 0.0
+                && s.velocity.x < 0.0
+                && velocity.x > 0.0
+                && s.velocity.length() > danger_m_s =>
+            {
+                return KickEnd::Ours;
+            }
             None if s.velocity == Vec2::ZERO => return KickEnd::Field(s.position),
             None => {}
         }
@@ -229,11 +332,12 @@ pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2) -> 
 }
 
 /// Whether a kick may be fired: never one whose predicted path ends in our goal, rolls back
-/// through our half towards it, or stops in our half; one that goes into theirs, or leaves the
-/// ball in their half (a ball against a wall played along it), may (otherwise the robot keeps
-/// pushing the ball instead of kicking).
-fn kick_allowed(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2) -> bool {
-    match kick_end(cx, cfg, ball, velocity) {
+/// through our half towards it (`lenient`: only faster than the danger speed), or stops in our
+/// half; one that goes into theirs, or leaves the ball in their half (a ball against a wall
+/// played along it), may (otherwise the robot keeps pushing the ball instead of kicking).
+fn kick_allowed(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, lenient: bool) -> bool {
+    let danger = if lenient { cfg.rollback_danger_m_s } else { 0.0 };
+    match kick_end(cx, cfg, ball, velocity, danger) {
         KickEnd::Theirs => true,
         KickEnd::Ours => false,
         KickEnd::Field(end) => end.x > 0.0,
@@ -271,7 +375,7 @@ mod tests {
                 let dir = bank_shot(cx, ball, goal).expect("a bank shot");
                 // Towards the near wall, forwards.
                 assert!(dir.x > 0.0 && dir.y * ball.y > 0.0, "{ball}: {dir}");
-                assert_eq!(kick_end(cx, cfg, ball, dir * 4.0), KickEnd::Theirs, "{ball}: {dir}");
+                assert_eq!(kick_end(cx, cfg, ball, dir * 4.0, 0.0), KickEnd::Theirs, "{ball}: {dir}");
             }
             // Not for a ball out in the open, nor one level with or past the target.
             assert_eq!(bank_shot(cx, Vec2::new(0.5, 0.2), goal), None);
@@ -284,10 +388,10 @@ mod tests {
         with_context(|cx, cfg| {
             // Into the end wall beside their goal, hard: it comes back through our half.
             let h: f32 = -0.13;
-            let end = kick_end(cx, cfg, Vec2::new(0.12, 0.59), Vec2::new(h.cos(), h.sin()) * 4.0);
+            let end = kick_end(cx, cfg, Vec2::new(0.12, 0.59), Vec2::new(h.cos(), h.sin()) * 4.0, 0.0);
             assert_eq!(end, KickEnd::Ours);
             // Straight at their goal from in front of it.
-            assert_eq!(kick_end(cx, cfg, Vec2::new(0.5, 0.0), Vec2::new(3.0, 0.0)), KickEnd::Theirs);
+            assert_eq!(kick_end(cx, cfg, Vec2::new(0.5, 0.0), Vec2::new(3.0, 0.0), 0.0), KickEnd::Theirs);
         });
     }
 }

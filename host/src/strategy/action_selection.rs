@@ -65,7 +65,7 @@ impl Default for SelectionConfig {
             ball_speed_m_s: 2.5,
             receive_s: 0.4,
             pass_back_m: 0.2,
-            keep_bonus: 1.25,
+            keep_bonus: 2.0,
             min_time_s: 0.1,
         }
     }
@@ -119,9 +119,17 @@ impl Candidate {
 }
 
 /// The largest-valued candidate; the one chosen last tick (`previous`) counts `keep_bonus`
-/// times its value.
+/// times its value, and every other action of the same active agent the square root of it (so
+/// that the active agent is not handed from robot to robot while it closes on the ball).
 pub fn select(candidates: &[Candidate], previous: Option<Choice>, keep_bonus: f32) -> Option<Candidate> {
-    let score = |c: &Candidate| c.value() * if Some(c.choice) == previous { keep_bonus } else { 1.0 };
+    let score = |c: &Candidate| {
+        let bonus = match previous {
+            Some(p) if p == c.choice => keep_bonus,
+            Some(p) if p.active() == c.choice.active() => keep_bonus.sqrt(),
+            _ => 1.0,
+        };
+        c.value() * bonus
+    };
     candidates.iter().copied().filter(|c| c.value().is_finite()).max_by(|a, b| score(a).total_cmp(&score(b)))
 }
 

@@ -72,10 +72,10 @@ impl Defending {
         match *self {
             Self::Block { at } => {
                 let to_ball = scene.ball - at;
-                Task::Goto { target: at, heading: to_ball.y.atan2(to_ball.x) }
+                Task::Cover { target: at, heading: to_ball.y.atan2(to_ball.x) }
             }
             Self::Clear { target } => Task::Shoot { target },
-            Self::Annoy { at, heading } => Task::Goto { target: at, heading },
+            Self::Annoy { at, heading } => Task::Cover { target: at, heading },
         }
     }
 }
@@ -147,7 +147,11 @@ pub fn defend(
             _ => return Defending::Block { at: block_point(cfg, scene, index, count) },
         }
     }
-    // The ball is nearer our goal than the defender: annoy the opponent nearest to it.
+    // The ball is nearer our goal than the defender: the first defender annoys the opponent
+    // nearest to it; more defenders keep blocking (two annoying would stand on one spot).
+    if index > 0 {
+        return Defending::Block { at: block_point(cfg, scene, index, count) };
+    }
     let nearest =
         scene.theirs.iter().copied().min_by(|a, b| (*a - ball).length().total_cmp(&(*b - ball).length()));
     match nearest {

@@ -31,6 +31,9 @@ pub struct GoalkeeperConfig {
     pub box_half_width_m: f32,
     /// A ball slower than this in our box is cleared, m/s.
     pub clear_speed_m_s: f32,
+    /// A ball this near the goalie, with the goalie between it and the goal, is cleared at any
+    /// speed (met facing it, not side on), m.
+    pub engage_m: f32,
 }
 
 impl Default for GoalkeeperConfig {
@@ -43,6 +46,7 @@ impl Default for GoalkeeperConfig {
             box_depth_m: 0.25,
             box_half_width_m: 0.40,
             clear_speed_m_s: 0.3,
+            engage_m: 0.3,
         }
     }
 }
@@ -74,7 +78,7 @@ impl Keeping {
         let across = core::f32::consts::FRAC_PI_2;
         match *self {
             Self::Save { entry } => Task::Goto { target: entry, heading: across },
-            Self::Position { at } => Task::Goto { target: at, heading: across },
+            Self::Position { at } => Task::Cover { target: at, heading: across },
             Self::Clear { target } => Task::Shoot { target },
         }
     }
@@ -157,9 +161,14 @@ pub fn bisector_point(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) 
     clamp(at)
 }
 
-/// What the goalie does this tick.
-pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) -> Keeping {
+/// What the goalie at `me` does this tick.
+pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, blockers: &[Vec2]) -> Keeping {
     let goal = Vec2::new(-scene.field.half_length(), 0.0);
+    let side = if scene.ball.y >= 0.0 { 1.0 } else { -1.0 };
+    let clear = Keeping::Clear { target: Vec2::new(0.0, side * scene.field.half_width()) };
+    if (scene.ball - me).length() < cfg.engage_m && me.x < scene.ball.x && in_box(cfg, scene, scene.ball) {
+        return clear;
+    }
     let towards_goal = scene.ball_velocity.dot((goal - scene.ball).normalize_or(Vec2::ZERO));
     if towards_goal > cfg.shot_speed_m_s
         && let Some(entry) = entry_point(cfg, scene)
@@ -168,8 +177,7 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) -> Keeping
     }
     if in_box(cfg, scene, scene.ball) && scene.ball_velocity.length() < cfg.clear_speed_m_s {
         // Out to the side of the ball, upfield: never across the front of our goal.
-        let side = if scene.ball.y >= 0.0 { 1.0 } else { -1.0 };
-        return Keeping::Clear { target: Vec2::new(0.0, side * scene.field.half_width()) };
+        return clear;
     }
     Keeping::Position { at: bisector_point(cfg, scene, blockers) }
 }
@@ -219,7 +227,7 @@ mod tests {
         let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
         let from = Vec2::new(0.0, 0.3);
         let v = (Vec2::new(-hx, -0.1) - from).normalize() * 2.0;
-        scene_with(from, v, |s| match keep(&cfg, s, &[]) {
+        scene_with(from, v, |s| match keep(&cfg, s, Vec2::new(-1.3, 0.0), &[]) {
             Keeping::Save { entry } => {
                 assert!((entry.x - line_x(&cfg, s)).abs() < 1e-5, "{entry}");
                 assert!(entry.y < 0.0 && entry.y > -0.12, "{entry}");
@@ -228,7 +236,9 @@ mod tests {
         });
         // The same ball going wide of the goal is no shot.
         let wide = (Vec2::new(-hx, -0.6) - from).normalize() * 2.0;
-        scene_with(from, wide, |s| assert!(matches!(keep(&cfg, s, &[]), Keeping::Position { .. })));
+        scene_with(from, wide, |s| {
+            assert!(matches!(keep(&cfg, s, Vec2::new(-1.3, 0.0), &[]), Keeping::Position { .. }))
+        });
     }
 
     #[test]
@@ -236,12 +246,14 @@ mod tests {
         let cfg = GoalkeeperConfig::default();
         let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
         for y in [-0.2f32, 0.0, 0.3] {
-            scene_with(Vec2::new(-hx + 0.15, y), Vec2::ZERO, |s| match keep(&cfg, s, &[]) {
-                Keeping::Clear { target } => {
-                    assert!(target.x >= 0.0, "{target}");
-                    assert!(target.y * y >= 0.0, "to the ball's side: {target}");
+            scene_with(Vec2::new(-hx + 0.15, y), Vec2::ZERO, |s| {
+                match keep(&cfg, s, Vec2::new(-1.3, 0.0), &[]) {
+                    Keeping::Clear { target } => {
+                        assert!(target.x >= 0.0, "{target}");
+                        assert!(target.y * y >= 0.0, "to the ball's side: {target}");
+                    }
+                    k => panic!("{k:?}"),
                 }
-                k => panic!("{k:?}"),
             });
         }
     }

@@ -84,7 +84,7 @@ impl Variant {
 }
 
 /// The strategy's configuration: the variant and every idea's named values.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct StrategyConfig {
     /// Which team plays.
@@ -99,6 +99,23 @@ pub struct StrategyConfig {
     pub selection: SelectionConfig,
     /// Section 3.3.3.
     pub spar: SparConfig,
+    /// A ball the camera loses (hidden under a robot, say) is played where it was last seen for
+    /// this long, s.
+    pub ball_memory_s: f32,
+}
+
+impl Default for StrategyConfig {
+    fn default() -> Self {
+        Self {
+            variant: Variant::default(),
+            roles: RolesConfig::default(),
+            goalkeeper: GoalkeeperConfig::default(),
+            defender: DefenderConfig::default(),
+            selection: SelectionConfig::default(),
+            spar: SparConfig::default(),
+            ball_memory_s: 3.0,
+        }
+    }
 }
 
 /// Formation places of passive attackers when SPAR is off, as fractions of the half length and
@@ -187,7 +204,7 @@ impl Team {
             .filter(|(_, r)| **r == Role::Attacker)
             .map(|(b, _)| Attacker { id: b.id, pose: Scene::pose(b) })
             .collect();
-        let choice = self.choose(cfg, scene, &attackers);
+        let choice = self.choose(cfg, scene, &attackers, roles.contains(&Role::Goalkeeper));
         self.choice = choice;
         let mut placed: heapless::Vec<Vec2, MAX_ROBOTS> = heapless::Vec::new();
         let mut new_places: heapless::Vec<(u8, Vec2), MAX_ROBOTS> = heapless::Vec::new();
@@ -197,7 +214,7 @@ impl Team {
                 Role::Goalkeeper => {
                     let blockers: heapless::Vec<Vec2, MAX_ROBOTS> =
                         defenders.iter().map(|d| d.position).collect();
-                    goalkeeper::keep(&cfg.goalkeeper, scene, &blockers).task()
+                    goalkeeper::keep(&cfg.goalkeeper, scene, r.position, &blockers).task()
                 }
                 Role::Defender => {
                     let index = defenders.iter().position(|d| d.id == r.id).unwrap_or(0);
@@ -233,7 +250,7 @@ impl Team {
                         passive += 1;
                         let _ = placed.push(at);
                         let _ = new_places.push((r.id, at));
-                        Task::Goto { target: at, heading: face(at) }
+                        Task::Cover { target: at, heading: face(at) }
                     }
                 },
             };
@@ -281,8 +298,14 @@ impl Team {
     /// The active agent and its action: by Table 1's values (section 3.3.2), or, without the
     /// decision, the attacker nearest the ball shooting. No one goes for a ball in our box (the
     /// goalkeeper's).
-    fn choose(&self, cfg: &StrategyConfig, scene: &Scene, attackers: &[Attacker]) -> Option<Choice> {
-        if attackers.is_empty() || goalkeeper::in_box(&cfg.goalkeeper, scene, scene.ball) {
+    fn choose(
+        &self,
+        cfg: &StrategyConfig,
+        scene: &Scene,
+        attackers: &[Attacker],
+        keeper: bool,
+    ) -> Option<Choice> {
+        if attackers.is_empty() || (keeper && goalkeeper::in_box(&cfg.goalkeeper, scene, scene.ball)) {
             return None;
         }
         if cfg.variant.decision() {
