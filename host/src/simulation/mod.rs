@@ -465,7 +465,8 @@ fn gap(sim: &Sim, team: TeamColor, id: u8) -> f32 {
 }
 
 /// Runs the thinnest closed loop: our robot `id` drives at the ball until it touches it
-/// (gap under `touch_m`) or `timeout_s` passes.
+/// (gap under `touch_m`) or `timeout_s` passes. No strategy plays (whatever `config` says):
+/// the robot chases the ball.
 pub fn chase_ball(
     sim_config: SimConfig,
     setup: &Setup,
@@ -474,6 +475,8 @@ pub fn chase_ball(
     touch_m: f32,
     timeout_s: f64,
 ) -> ChaseOutcome {
+    let mut config = config;
+    config.strategy.variant = Variant::None;
     let mut lp = SimLoop::new(sim_config, setup, config);
     let mut reached_at_s = None;
     while lp.sim.time() < timeout_s {
