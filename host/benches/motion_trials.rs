@@ -4,7 +4,7 @@
 //! place. On the simulator with its default noise and latency and the firmware in the loop.
 //!
 //! `cargo bench -p host --bench motion_trials` (`TRIALS_SCALE=0.2` for a fifth of the trials;
-//! `FAMILIES=goto,obstacles,intercept,shoot` for some of them; `SEED_OFFSET=100000` for seeds
+//! `FAMILIES=goto,obstacles,intercept,shoot,keeper` for some of them; `SEED_OFFSET=100000` for seeds
 //! of one's own, to tune on).
 
 use std::collections::BTreeMap;
@@ -45,7 +45,8 @@ fn main() {
     });
     let n = |k: u64| ((k as f64 * scale).ceil() as u64).max(1);
     let brain = BrainConfig::default();
-    let families = std::env::var("FAMILIES").unwrap_or_else(|_| "goto,obstacles,intercept,shoot".into());
+    let families =
+        std::env::var("FAMILIES").unwrap_or_else(|_| "goto,obstacles,intercept,shoot,keeper".into());
     let wanted = |f: &str| families.split(',').any(|w| w.trim() == f);
     // Tuning runs use other seeds (`SEED_OFFSET=100000`, say), so that what is reported here
     // is not what was tuned on.
@@ -115,6 +116,24 @@ fn main() {
             100.0 * median(signed)
         );
         by_place(&runs, |r| r.place, |r| r.touched_s.is_some());
+    }
+
+    if wanted("keeper") {
+        use host::simulation::trials::Keeper;
+        let hx = brain.field.half_length();
+        for (name, from, speed, base) in [
+            ("from the far half at 1-3 m/s", (0.0, hx - 0.1), (1.0, 3.0), 40_000),
+            ("from our own half at 2-4 m/s", (-hx + 0.5, 0.0), (2.0, 4.0), 50_000),
+        ] {
+            let saved =
+                |who| (0..n(300)).filter(|&k| trials::keeper(o + base + k, brain, who, from, speed)).count();
+            let (g, i) = (saved(Keeper::Goalkeeper), saved(Keeper::Interceptor));
+            println!(
+                "keeper, shots on target {name}: the goalkeeper saves {} (target 95 % from the far half); a robot that only intercepts saves {}",
+                pct(g, n(300) as usize),
+                pct(i, n(300) as usize)
+            );
+        }
     }
 
     if wanted("shoot") {

@@ -349,6 +349,81 @@ pub fn shoot(seed: u64, brain: BrainConfig) -> ShootOutcome {
     ShootOutcome { goal_s: None, own_goal: false, place }
 }
 
+/// Who keeps goal in a [`keeper`] trial.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Keeper {
+    /// The goalkeeper of section 3.1 (the full strategy, the role pinned).
+    Goalkeeper,
+    /// A robot that only intercepts the ball (section 2.3), for comparison.
+    Interceptor,
+}
+
+/// A shot on target at our goal (−x): from anywhere in `from_x` (field x, m; y anywhere the ball
+/// fits) at a speed drawn from `speed_m_s`, at a point of the goal mouth that the rolling model
+/// says it reaches; our keeper, the only robot, starts in front of the goal's centre (within 10
+/// cm across). Saved: no goal within 4 s. Returns whether it was saved.
+pub fn keeper(seed: u64, brain: BrainConfig, who: Keeper, from_x: (f32, f32), speed_m_s: (f32, f32)) -> bool {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let config = SimConfig { seed, ..SimConfig::default() };
+    let (field, robot) = (config.field, config.robot.model);
+    let r = config.ball.radius + 0.002;
+    let hx = field.half_length();
+    let reaches = |from: Vec2, v: Vec2| {
+        let mut s = crate::filter::ball::BallState { position: from, velocity: v, t: 0.0 };
+        for _ in 0..200 {
+            s = crate::filter::ball::roll(&brain.world.ball, &field, s, s.t + 0.02);
+            if s.position.x <= -hx {
+                return true;
+            }
+            if s.velocity == Vec2::ZERO {
+                return false;
+            }
+        }
+        false
+    };
+    let (ball, velocity) = loop {
+        let from = Vec2::new(
+            rng.random_range(from_x.0..from_x.1),
+            rng.random_range(-1.0..1.0f32) * (field.half_width() - r),
+        );
+        let aim = Vec2::new(-hx, rng.random_range(-1.0..1.0f32) * (field.half_goal() - r));
+        let v = (aim - from).normalize() * rng.random_range(speed_m_s.0..speed_m_s.1);
+        if reaches(from, v) {
+            break (from, v);
+        }
+    };
+    let start = (
+        Vec2::new(-hx + robot.half_size_m + 0.02, rng.random_range(-0.1..0.1)),
+        core::f32::consts::FRAC_PI_2,
+    );
+    let setup = Setup {
+        ball_xy: (ball.x, ball.y),
+        ball_velocity: (velocity.x, velocity.y),
+        robots: vec![robot_setup(TeamColor::Yellow, 0, start)],
+    };
+    let mut brain = brain;
+    brain.strategy.variant = match who {
+        Keeper::Goalkeeper => crate::strategy::Variant::Full,
+        Keeper::Interceptor => crate::strategy::Variant::None,
+    };
+    let mut lp = SimLoop::new(config, &setup, brain);
+    match who {
+        Keeper::Goalkeeper => {
+            let _ = lp.brain.set_role(0, crate::strategy::roles::Role::Goalkeeper);
+        }
+        Keeper::Interceptor => {
+            let _ = lp.brain.set_task(0, Task::Intercept);
+        }
+    }
+    while lp.sim.time() < 4.0 {
+        lp.step();
+        if lp.events.iter().any(|e| matches!(e, Event::Game(GameEvent::Goal { team: TeamColor::Blue, .. }))) {
+            return false;
+        }
+    }
+    true
+}
+
 /// The outcome of one reach trial: a stationary ball to touch from a random pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReachOutcome {

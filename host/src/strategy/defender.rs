@@ -33,7 +33,7 @@ pub struct DefenderConfig {
 impl Default for DefenderConfig {
     fn default() -> Self {
         Self {
-            block_radius_m: 0.40,
+            block_radius_m: 0.55,
             block_spacing_m: 0.17,
             safe_clear_rad: 25f32.to_radians(),
             clear_cone_rad: 70f32.to_radians(),

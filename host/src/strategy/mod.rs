@@ -102,6 +102,8 @@ pub struct StrategyConfig {
     /// A ball the camera loses (hidden under a robot, say) is played where it was last seen for
     /// this long, s.
     pub ball_memory_s: f32,
+    /// Attackers besides the active one that also go for the ball (the next quickest to it).
+    pub supporters: u8,
 }
 
 impl Default for StrategyConfig {
@@ -114,6 +116,7 @@ impl Default for StrategyConfig {
             selection: SelectionConfig::default(),
             spar: SparConfig::default(),
             ball_memory_s: 3.0,
+            supporters: 0,
         }
     }
 }
@@ -206,6 +209,21 @@ impl Team {
             .collect();
         let choice = self.choose(cfg, scene, &attackers, roles.contains(&Role::Goalkeeper));
         self.choice = choice;
+        // Supporters: the attackers next quickest to the ball (by T̂ to kick it at the goal)
+        // contest it too.
+        let goal = Vec2::new(scene.field.half_length(), 0.0);
+        let mut others: heapless::Vec<(f32, u8), MAX_ROBOTS> = attackers
+            .iter()
+            .filter(|a| {
+                choice.is_some_and(|c| {
+                    c.active() != a.id && !matches!(c, Choice::Pass { to, .. } if to == a.id)
+                })
+            })
+            .map(|a| (action_selection::time_to_kick(scene, a.pose, goal), a.id))
+            .collect();
+        others.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        let supporters: heapless::Vec<u8, MAX_ROBOTS> =
+            others.iter().take(usize::from(cfg.supporters)).map(|(_, id)| *id).collect();
         let mut placed: heapless::Vec<Vec2, MAX_ROBOTS> = heapless::Vec::new();
         let mut new_places: heapless::Vec<(u8, Vec2), MAX_ROBOTS> = heapless::Vec::new();
         let mut passive = 0;
@@ -223,6 +241,9 @@ impl Team {
                 }
                 Role::Attacker => match choice {
                     Some(Choice::Shoot { by }) if by == r.id => {
+                        Task::Shoot { target: action_selection::shot_target(scene, scene.ball) }
+                    }
+                    _ if supporters.contains(&r.id) => {
                         Task::Shoot { target: action_selection::shot_target(scene, scene.ball) }
                     }
                     Some(Choice::Pass { from, to }) if from == r.id => {

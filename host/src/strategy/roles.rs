@@ -51,7 +51,7 @@ impl Default for RolesConfig {
     fn default() -> Self {
         Self {
             adaptive: true,
-            deep_ball_x: -0.35,
+            deep_ball_x: -0.7,
             score_margin: 2,
             swap_margin_s: 0.5,
             goalkeeper_swap_margin_s: 3.0,
@@ -195,7 +195,7 @@ mod tests {
             &[Goalkeeper, Defender, Attacker, Attacker, Attacker]
         );
         assert_eq!(
-            formation(&cfg, 5, -0.6, 0).as_slice(),
+            formation(&cfg, 5, -0.8, 0).as_slice(),
             &[Goalkeeper, Defender, Defender, Attacker, Attacker]
         );
         assert_eq!(
