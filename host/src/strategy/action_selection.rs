@@ -46,8 +46,11 @@ pub struct SelectionConfig {
     pub ball_speed_m_s: f32,
     /// The receiver's time to turn a pass into a shot, s.
     pub receive_s: f32,
-    /// Passes go only to teammates at most this far behind the ball (towards our goal), m.
+    /// Passes go only to teammates at most this far behind the ball (towards our goal), m …
     pub pass_back_m: f32,
+    /// … and with x (brain frame) at least this fraction of the half length (never into our
+    /// defending area).
+    pub pass_min_x: f32,
     /// The action chosen on the last tick has its value multiplied by this, so that the choice
     /// does not flicker between near-equal actions.
     pub keep_bonus: f32,
@@ -65,6 +68,7 @@ impl Default for SelectionConfig {
             ball_speed_m_s: 2.5,
             receive_s: 0.4,
             pass_back_m: 0.2,
+            pass_min_x: -0.3,
             keep_bonus: 2.0,
             min_time_s: 0.1,
         }
@@ -266,7 +270,7 @@ pub fn candidates(
         });
         for b in attackers.iter().take(MAX_ATTACKERS).filter(|b| b.id != a.id) {
             let to = b.pose.position;
-            if to.x < scene.ball.x - cfg.pass_back_m {
+            if to.x < scene.ball.x - cfg.pass_back_m || to.x < cfg.pass_min_x * scene.field.half_length() {
                 continue;
             }
             let t_pass = time_to_kick(scene, a.pose, to);

@@ -34,6 +34,8 @@ pub struct GoalkeeperConfig {
     /// A ball this near the goalie, with the goalie between it and the goal, is cleared at any
     /// speed (met facing it, not side on), m.
     pub engage_m: f32,
+    /// A ball is cleared only when at least this far in front of the goalie's line, m.
+    pub clear_depth_m: f32,
 }
 
 impl Default for GoalkeeperConfig {
@@ -47,6 +49,7 @@ impl Default for GoalkeeperConfig {
             box_half_width_m: 0.40,
             clear_speed_m_s: 0.3,
             engage_m: 0.3,
+            clear_depth_m: 0.05,
         }
     }
 }
@@ -166,7 +169,10 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, blockers: &[Vec2]) 
     let goal = Vec2::new(-scene.field.half_length(), 0.0);
     let side = if scene.ball.y >= 0.0 { 1.0 } else { -1.0 };
     let clear = Keeping::Clear { target: Vec2::new(0.0, side * scene.field.half_width()) };
-    if (scene.ball - me).length() < cfg.engage_m && me.x < scene.ball.x && in_box(cfg, scene, scene.ball) {
+    // A ball on the goalie's line or behind it cannot be got behind: it is blocked, not cleared
+    // (turning round next to it would sweep it in with a corner).
+    let clearable = in_box(cfg, scene, scene.ball) && scene.ball.x > line_x(cfg, scene) + cfg.clear_depth_m;
+    if clearable && (scene.ball - me).length() < cfg.engage_m && me.x < scene.ball.x {
         return clear;
     }
     let towards_goal = scene.ball_velocity.dot((goal - scene.ball).normalize_or(Vec2::ZERO));
@@ -175,7 +181,7 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, blockers: &[Vec2]) 
     {
         return Keeping::Save { entry };
     }
-    if in_box(cfg, scene, scene.ball) && scene.ball_velocity.length() < cfg.clear_speed_m_s {
+    if clearable && scene.ball_velocity.length() < cfg.clear_speed_m_s {
         // Out to the side of the ball, upfield: never across the front of our goal.
         return clear;
     }
