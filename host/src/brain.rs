@@ -511,8 +511,8 @@ impl Brain {
                 if let Some(b) = ball
                     && r.position.x > b.x
                 {
-                    let radius =
-                        c.robot.half_size_m + c.world.ball.radius_m + c.skills.shoot.ball_clearance_m;
+                    // Kept a corner's reach off: turning on the spot beside it never sweeps it.
+                    let radius = c.robot.radius_m() + c.world.ball.radius_m + c.skills.shoot.ball_clearance_m;
                     let _ = obstacles.push(Obstacle { centre: b, radius, slow_near: false });
                 }
                 Task::Goto { target, heading }

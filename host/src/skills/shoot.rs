@@ -229,12 +229,13 @@ fn steer(
         return Action::drive(motion::turn_on_spot(cx.motion, cx.robot.half_track_m, e));
     }
     if !lined_up {
-        // Coming from the wrong side, the ball itself is an obstacle to go round. (A full
+        // Coming from the wrong side, the ball itself is an obstacle to go round, kept a
+        // corner's reach off (a robot turning beside it would sweep it with a corner). (A full
         // list has no room for it: the robot then goes straight for the place behind it.)
         if along < standoff {
             let _ = obstacles.push(Obstacle {
                 centre: ball,
-                radius: contact + cfg.ball_clearance_m,
+                radius: cx.robot.radius_m() + cx.ball_radius_m + cfg.ball_clearance_m,
                 slow_near: false,
             });
         }

@@ -62,7 +62,7 @@ impl Default for SelectionConfig {
     fn default() -> Self {
         Self {
             opponent_speed_m_s: 1.0,
-            margin_s: 0.25,
+            margin_s: 1.0,
             shot_range_m: 2.0,
             pass_range_m: 1.5,
             ball_speed_m_s: 2.5,

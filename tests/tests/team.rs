@@ -1,0 +1,106 @@
+//! The team never pushes the ball towards its own goal from behind it (issue 12): for each skill
+//! and role, a robot on the ball's upfield side (between the ball and their goal) does its job,
+//! and the ball is never driven towards our goal.
+
+use host::{
+    BrainConfig,
+    brain::Task,
+    geom::Vec2,
+    simulation::{Event, SimLoop},
+    strategy::{Variant, roles::Role},
+};
+use proto::msg::TeamColor;
+use sim::{GameEvent, RobotSetup, Setup, SimConfig};
+
+/// Our robot 0 at `robot` (field frame, we attack +x) facing `heading`, the ball at rest at
+/// `ball`; `give` hands it its task or role; runs `seconds`. Returns how far the ball went
+/// towards our goal at most (m, from where it started) and whether it went in.
+fn run(robot: Vec2, heading: f32, ball: Vec2, seconds: f64, give: impl FnOnce(&mut SimLoop)) -> (f32, bool) {
+    let setup = Setup {
+        ball_xy: (ball.x, ball.y),
+        ball_velocity: (0.0, 0.0),
+        robots: vec![RobotSetup { team: TeamColor::Yellow, id: 0, x: robot.x, y: robot.y, heading }],
+    };
+    let mut lp = SimLoop::new(SimConfig::default(), &setup, BrainConfig::default());
+    give(&mut lp);
+    let mut back = 0.0f32;
+    while lp.sim.time() < seconds {
+        lp.step();
+        back = back.max(ball.x - lp.sim.ball().x);
+    }
+    let own =
+        lp.events.iter().any(|e| matches!(e, Event::Game(GameEvent::Goal { team: TeamColor::Blue, .. })));
+    (back, own)
+}
+
+/// Balls over our half and the middle, near the walls too; the robot 20 cm upfield of each,
+/// a little off the line, facing our goal.
+fn cases() -> Vec<(Vec2, Vec2)> {
+    let mut v = Vec::new();
+    for x in [-1.0f32, -0.6, -0.2, 0.3] {
+        for y in [-0.6f32, -0.25, 0.0, 0.3, 0.62] {
+            let ball = Vec2::new(x, y);
+            let robot = Vec2::new(x + 0.2, (y + 0.04).clamp(-0.65, 0.65));
+            v.push((ball, robot));
+        }
+    }
+    v
+}
+
+/// Runs every case with `task` for `seconds` and returns the ones in which the ball went more
+/// than `allowed` m towards our goal (or in), each printed.
+fn pushed_back(task: impl Fn(Vec2) -> Task, seconds: f64, allowed: f32) -> Vec<String> {
+    let mut bad = Vec::new();
+    for (ball, robot) in cases() {
+        let (back, own) = run(robot, core::f32::consts::PI, ball, seconds, |lp| {
+            assert!(lp.brain.set_task(0, task(ball)));
+        });
+        if own || back > allowed {
+            bad.push(format!(
+                "ball at {ball}, robot at {robot}: the ball went {back:.3} m towards our goal{}",
+                if own { ", in" } else { "" }
+            ));
+        }
+    }
+    println!("{} of {} cases push the ball back:\n  {}", bad.len(), cases().len(), bad.join("\n  "));
+    bad
+}
+
+// The target is that no case pushes the ball back (issue 12). Today some do: a robot that must
+// go round the ball at close range dithers between the two tangents of the avoidance
+// (section 2.2) and turns fast beside the ball, and a corner sweeps it. These tests hold the
+// line at today's counts (measured at the commit that wrote them) so that it can only get
+// better; host/README.md gives the figures.
+const COVER_KNOWN: usize = 8;
+const SHOOT_KNOWN: usize = 6;
+
+#[test]
+fn a_cover_from_the_upfield_side_goes_round_the_ball() {
+    // To a place on the ball's goal side, the straight way through the ball.
+    let bad =
+        pushed_back(|ball| Task::Cover { target: Vec2::new(ball.x - 0.35, ball.y), heading: 0.0 }, 4.0, 0.01);
+    assert!(bad.len() <= COVER_KNOWN, "{} cases push the ball back (known: {COVER_KNOWN})", bad.len());
+}
+
+#[test]
+fn a_shot_from_the_upfield_side_never_drives_the_ball_towards_our_goal() {
+    let bad = pushed_back(|_| Task::Shoot { target: Vec2::new(1.37, 0.0) }, 6.0, 0.03);
+    assert!(bad.len() <= SHOOT_KNOWN, "{} cases push the ball back (known: {SHOOT_KNOWN})", bad.len());
+}
+
+#[test]
+fn the_goalkeeper_and_the_defender_never_put_the_ball_in_our_goal() {
+    for role in [Role::Goalkeeper, Role::Defender] {
+        // A slow ball in and around our box, the robot upfield of it.
+        for (bx, by) in [(-1.2f32, 0.0f32), (-1.15, 0.2), (-1.25, -0.15), (-1.0, 0.35), (-0.9, -0.4)] {
+            let ball = Vec2::new(bx, by);
+            let robot = Vec2::new(bx + 0.25, by * 0.8);
+            // The default brain plays the full team; the role is pinned.
+            assert_eq!(BrainConfig::default().strategy.variant, Variant::Full);
+            let (_, own) = run(robot, core::f32::consts::PI, ball, 6.0, |lp| {
+                assert!(lp.brain.set_role(0, role));
+            });
+            assert!(!own, "{role:?} with the ball at {ball}, starting at {robot}: an own goal");
+        }
+    }
+}
