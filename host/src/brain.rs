@@ -601,17 +601,9 @@ impl Brain {
                             }
                             _ => ball,
                         };
-                        skills::shoot::shoot(
-                            &cx,
-                            &skills.shoot,
-                            pose,
-                            r.turn_rate,
-                            ball,
-                            meet,
-                            target,
-                            obstacles,
-                            pressed,
-                        )
+                        let shot =
+                            skills::shoot::Shot { pose, turn_rate: r.turn_rate, ball, meet, target, pressed };
+                        skills::shoot::shoot(&cx, &skills.shoot, &shot, obstacles)
                     },
                     slot.t_star,
                     slot.task,

@@ -129,28 +129,38 @@ pub fn aim(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> Vec2 {
     aim
 }
 
-/// One tick of shooting the ball at `ball` towards `target` for a robot at `pose`, past
-/// `obstacles` (the other robots), meeting it at `meet` (where a moving ball will be when the
-/// robot gets there, section 2.3; the ball itself when it rests). `pressed`: an opponent is within
-/// [`ShootConfig::pressed_within_m`] of the ball, so a ball on the kicker is kicked at once
-/// wherever the robot faces, if that kick is allowed (it never goes towards our goal).
-#[allow(clippy::too_many_arguments)]
+/// One shot's situation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shot {
+    /// The shooter.
+    pub pose: Pose,
+    /// Its turn rate, rad/s.
+    pub turn_rate: f32,
+    /// The ball now, m.
+    pub ball: Vec2,
+    /// Where the shooter meets it: where a moving ball will be when the robot gets there
+    /// (section 2.3), the ball itself when it rests, m.
+    pub meet: Vec2,
+    /// Where the kick aims, m.
+    pub target: Vec2,
+    /// An opponent is within [`ShootConfig::pressed_within_m`] of the ball: a ball on the
+    /// kicker is kicked at once wherever the robot faces, if that kick is allowed (it never
+    /// goes towards our goal), and a lined-up robot drives in at the pressed speed.
+    pub pressed: bool,
+}
+
+/// One tick of `shot`, past `obstacles` (the other robots).
 pub fn shoot(
     cx: &Context,
     cfg: &ShootConfig,
-    pose: Pose,
-    turn_rate: f32,
-    ball: Vec2,
-    meet: Vec2,
-    target: Vec2,
+    shot: &Shot,
     obstacles: heapless::Vec<Obstacle, MAX_OBSTACLES>,
-    pressed: bool,
 ) -> Action {
-    let action = steer(cx, cfg, pose, turn_rate, ball, meet, target, obstacles, pressed);
-    if !pressed || action.kick.is_some() {
+    let action = steer(cx, cfg, shot, obstacles);
+    if !shot.pressed || action.kick.is_some() {
         return action;
     }
-    Action { kick: snap_kick(cx, cfg, pose, turn_rate, ball), ..action }
+    Action { kick: snap_kick(cx, cfg, shot.pose, shot.turn_rate, shot.ball), ..action }
 }
 
 /// A kick for a ball on the kicker now, wherever the robot faces, when that kick is allowed
@@ -188,18 +198,13 @@ fn strength(cx: &Context, cfg: &ShootConfig, ball: Vec2, direction: Vec2, speed:
 /// [`shoot`] without the pressed kick: lining up on the aim and kicking when lined up; pressed,
 /// the lined-up robot drives into the ball at the pressed speed (an opponent pushing the ball
 /// the other way must be pushed back).
-#[allow(clippy::too_many_arguments)]
 fn steer(
     cx: &Context,
     cfg: &ShootConfig,
-    pose: Pose,
-    turn_rate: f32,
-    ball: Vec2,
-    meet: Vec2,
-    target: Vec2,
+    shot: &Shot,
     mut obstacles: heapless::Vec<Obstacle, MAX_OBSTACLES>,
-    pressed: bool,
 ) -> Action {
+    let Shot { pose, turn_rate, ball, meet, target, pressed } = *shot;
     let contact = cx.contact_m();
     let standoff = contact + cfg.standoff_gap_m;
     let half_size = cx.robot.half_size_m;
