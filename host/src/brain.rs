@@ -19,7 +19,7 @@ use crate::{
     filter::ball::Trajectory,
     geom::{FieldGeometry, RobotModel, Vec2},
     skills::{self, Action, Context, SkillsConfig},
-    strategy::{Plans, Scene, StrategyConfig, Team, Variant, roles::Role},
+    strategy::{Plans, Scene, StrategyConfig, Team, Variant, restart::Restart, roles::Role},
     world::{RobotBelief, WorldConfig, WorldModel},
 };
 
@@ -450,7 +450,12 @@ impl Brain {
             ball_radius_m: c.world.ball.radius_m,
             score_diff,
         };
-        self.team.plan(&c.strategy, &scene, &pinned)
+        let restart = match game.command() {
+            Ok(GameCommand::Kickoff) => Restart::Kickoff { ours: game.restart_team() == Some(c.team) },
+            Ok(GameCommand::Stop) => Restart::Stop,
+            _ => Restart::None,
+        };
+        self.team.plan(&c.strategy, &scene, &pinned, restart)
     }
 
     /// The ball the robots play: the world model's, or, for the strategy's tasks (`planned`),

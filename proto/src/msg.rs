@@ -315,8 +315,10 @@ pub struct GameState {
     pub command: u8,
     /// +1 when the yellow team attacks the goal at +x, -1 when it attacks the one at -x.
     pub yellow_attacks: i8,
+    /// The team a restart (a kickoff) is for: 0 none, 1 yellow, 2 blue.
+    pub for_team: u8,
     /// Zero; keeps the layout free of padding.
-    pub reserved: [u8; 2],
+    pub reserved: [u8; 1],
 }
 
 impl GameState {
@@ -326,7 +328,8 @@ impl GameState {
         goals_blue: 0,
         command: GameCommand::Running as u8,
         yellow_attacks: 1,
-        reserved: [0; 2],
+        for_team: 0,
+        reserved: [0; 1],
     };
 
     /// `command`, with yellow attacking the goal on the side `yellow_attacks` (+1: +x).
@@ -338,15 +341,30 @@ impl GameState {
         }
     }
 
-    /// The command, checked (with the reserved bytes).
+    /// The same state, its restart for `team`.
+    pub fn for_team(self, team: TeamColor) -> Self {
+        Self { for_team: team as u8 + 1, ..self }
+    }
+
+    /// The command, checked (with the restart's team and the reserved bytes).
     ///
     /// # Errors
-    /// A number that is no command, or reserved bytes that are not zero.
+    /// A number that is no command, a restart team that is none of 0, 1, 2, or reserved bytes
+    /// that are not zero.
     pub fn command(&self) -> Result<GameCommand, MsgError> {
-        if self.reserved != [0; 2] {
+        if self.reserved != [0; 1] || self.for_team > 2 {
             return Err(MsgError::Reserved { index: 255 });
         }
         GameCommand::from_u8(self.command).ok_or(MsgError::Command(self.command))
+    }
+
+    /// The team a restart is for, if any (unchecked: read [`GameState::command`] first).
+    pub fn restart_team(&self) -> Option<TeamColor> {
+        match self.for_team {
+            1 => Some(TeamColor::Yellow),
+            2 => Some(TeamColor::Blue),
+            _ => None,
+        }
     }
 
     /// +1 when `team` attacks the goal at +x, -1 when the one at -x; checked.
@@ -526,6 +544,9 @@ mod tests {
         assert_eq!(g.attack_sign(TeamColor::Blue), Ok(1.0));
         assert_eq!(GameState { command: 9, ..g }.command(), Err(MsgError::Command(9)));
         assert_eq!(GameState { yellow_attacks: 0, ..g }.attack_sign(TeamColor::Blue), Err(MsgError::Side(0)));
+        let k = GameState::new(GameCommand::Kickoff, 1.0).for_team(TeamColor::Blue);
+        assert_eq!((k.command(), k.restart_team()), (Ok(GameCommand::Kickoff), Some(TeamColor::Blue)));
+        assert_eq!(GameState { for_team: 3, ..k }.command(), Err(MsgError::Reserved { index: 255 }));
     }
 
     #[test]

@@ -17,6 +17,7 @@ pub mod action_selection;
 pub mod angles;
 pub mod defender;
 pub mod goalkeeper;
+pub mod restart;
 pub mod roles;
 pub mod spar;
 
@@ -26,6 +27,7 @@ use self::{
     action_selection::{Attacker, Choice, SelectionConfig},
     defender::DefenderConfig,
     goalkeeper::GoalkeeperConfig,
+    restart::{Restart, RestartConfig},
     roles::{Role, RolesConfig},
     spar::SparConfig,
 };
@@ -104,6 +106,8 @@ pub struct StrategyConfig {
     pub ball_memory_s: f32,
     /// Attackers besides the active one that also go for the ball (the next quickest to it).
     pub supporters: u8,
+    /// Kickoffs and stops.
+    pub restart: RestartConfig,
 }
 
 impl Default for StrategyConfig {
@@ -117,6 +121,7 @@ impl Default for StrategyConfig {
             spar: SparConfig::default(),
             ball_memory_s: 3.0,
             supporters: 0,
+            restart: RestartConfig::default(),
         }
     }
 }
@@ -191,8 +196,14 @@ impl Team {
     }
 
     /// One tick of the team: a plan for each robot of `scene.ours`, robots with a `pinned`
-    /// role keeping it.
-    pub fn plan(&mut self, cfg: &StrategyConfig, scene: &Scene, pinned: &[(u8, Role)]) -> Plans {
+    /// role keeping it, turned for the `restart` being played.
+    pub fn plan(
+        &mut self,
+        cfg: &StrategyConfig,
+        scene: &Scene,
+        pinned: &[(u8, Role)],
+        restart: Restart,
+    ) -> Plans {
         let mut plans = Plans::new();
         if cfg.variant == Variant::None {
             return plans;
@@ -279,6 +290,7 @@ impl Team {
         }
         self.places = new_places;
         self.roles = plans.iter().map(|p| (p.id, p.role)).collect();
+        restart::apply(&cfg.restart, scene, restart, choice.map(|c| c.active()), &mut plans);
         plans
     }
 
@@ -413,7 +425,7 @@ pub(crate) mod tests {
         };
         let mut team = Team::default();
         let cfg = StrategyConfig::default();
-        let plans = team.plan(&cfg, &s, &[]);
+        let plans = team.plan(&cfg, &s, &[], Restart::None);
         let role = |id: u8| plans.iter().find(|p| p.id == id).map(|p| p.role);
         assert_eq!(role(0), Some(Role::Goalkeeper));
         assert_eq!(role(1), Some(Role::Defender));
@@ -422,11 +434,61 @@ pub(crate) mod tests {
         let shooters = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).count();
         assert_eq!(shooters, 1, "one active agent: {plans:?}");
         // The ablations: without the decision the attacker nearest the ball shoots.
-        let plans = Team::default().plan(&StrategyConfig { variant: Variant::Cmu97, ..cfg }, &s, &[]);
+        let plans =
+            Team::default().plan(&StrategyConfig { variant: Variant::Cmu97, ..cfg }, &s, &[], Restart::None);
         assert!(plans.iter().any(|p| p.id == 4 && matches!(p.task, Task::Shoot { .. })), "{plans:?}");
         // A pinned role is kept.
-        let plans = Team::default().plan(&cfg, &s, &[(4, Role::Goalkeeper)]);
+        let plans = Team::default().plan(&cfg, &s, &[(4, Role::Goalkeeper)], Restart::None);
         assert_eq!(plans.iter().find(|p| p.id == 4).map(|p| p.role), Some(Role::Goalkeeper));
         assert_eq!(plans.iter().filter(|p| p.role == Role::Goalkeeper).count(), 1, "{plans:?}");
+    }
+
+    #[test]
+    fn kickoffs_and_stops_take_legal_places() {
+        let field = FieldGeometry::ROBOCUP99;
+        let robot = RobotModel::CMUNITED99;
+        let motion = MotionConfig::default();
+        let ours = [
+            belief(0, -1.2, 0.0),
+            belief(1, -0.6, 0.1),
+            belief(2, -0.2, 0.3),
+            belief(3, -0.2, -0.3),
+            belief(4, -0.1, 0.0),
+        ];
+        let s = Scene {
+            ball: Vec2::ZERO,
+            ball_velocity: Vec2::ZERO,
+            trajectory: None,
+            ours: &ours,
+            theirs: &[Vec2::new(0.3, 0.0)],
+            field: &field,
+            robot: &robot,
+            motion: &motion,
+            ball_radius_m: crate::geom::BallModel::GOLF.radius_m,
+            score_diff: 0,
+        };
+        let cfg = StrategyConfig::default();
+        let circle = cfg.restart.centre_circle_m;
+        let target = |t: Task| match t {
+            Task::Goto { target, .. } | Task::Cover { target, .. } => Some(target),
+            _ => None,
+        };
+        // Theirs: everyone in our half, outside the centre circle; nobody goes for the ball.
+        let plans = Team::default().plan(&cfg, &s, &[], Restart::Kickoff { ours: false });
+        for p in &plans {
+            let at = target(p.task).unwrap_or_else(|| panic!("{p:?} goes for the ball at their kickoff"));
+            assert!(at.x < 0.0 && at.length() > circle, "{p:?}");
+        }
+        // Ours: one kicker, the rest placed.
+        let plans = Team::default().plan(&cfg, &s, &[], Restart::Kickoff { ours: true });
+        let kickers: Vec<_> = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).collect();
+        assert_eq!(kickers.len(), 1, "{plans:?}");
+        assert!(plans.iter().filter_map(|p| target(p.task)).all(|at| at.x < 0.0 && at.length() > circle));
+        // Stop: every robot at the stop distance from the ball or further.
+        let plans = Team::default().plan(&cfg, &s, &[], Restart::Stop);
+        for p in &plans {
+            let at = target(p.task).unwrap_or_else(|| panic!("{p:?} goes for the ball under stop"));
+            assert!((at - s.ball).length() >= cfg.restart.stop_distance_m, "{p:?}");
+        }
     }
 }
