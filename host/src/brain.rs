@@ -68,6 +68,12 @@ pub enum Note {
         /// What was wrong.
         error: MsgError,
     },
+    /// The robot's command came out with a non-finite number (from the world model or the
+    /// configuration): it was stopped instead.
+    CommandRefused {
+        /// Our robot.
+        id: u8,
+    },
     /// More of our robots than the output or the brain's state holds: this one got no command.
     RobotDropped {
         /// Our robot.
@@ -128,9 +134,13 @@ impl BrainConfig {
     /// is an error that names it.
     ///
     /// # Errors
-    /// The TOML does not parse, has an unknown key or a value of the wrong type, or gives an
-    /// impossible robot or field.
+    /// The TOML does not parse, has an unknown key, a value of the wrong type or a number that
+    /// is not finite (`nan`, `inf`), or gives an impossible robot or field.
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
+        let tree: toml::Value = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        if let Some(key) = first_non_finite(&tree, "") {
+            return Err(ConfigError::Parse(format!("{key}: not a finite number")));
+        }
         let c: Self = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
         c.robot.validate()?;
         c.field.validate()?;
@@ -143,6 +153,27 @@ impl BrainConfig {
     /// Cannot happen for a configuration of finite numbers; named if it does.
     pub fn to_toml(&self) -> Result<String, ConfigError> {
         toml::to_string(self).map_err(|e| ConfigError::Parse(e.to_string()))
+    }
+}
+
+/// The command when every number of it is finite; `None` otherwise (the caller stops the robot
+/// and reports it).
+fn finite_command(w: WheelSpeeds, kick: Option<f32>) -> Option<(WheelSpeeds, Option<f32>)> {
+    (w.left.is_finite() && w.right.is_finite() && kick.is_none_or(f32::is_finite)).then_some((w, kick))
+}
+
+/// The first non-finite number in a configuration's tree, by its dotted key.
+fn first_non_finite(v: &toml::Value, path: &str) -> Option<String> {
+    match v {
+        toml::Value::Float(f) if !f.is_finite() => Some(path.to_string()),
+        toml::Value::Table(t) => t.iter().find_map(|(k, v)| {
+            let key = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+            first_non_finite(v, &key)
+        }),
+        toml::Value::Array(a) => {
+            a.iter().enumerate().find_map(|(i, v)| first_non_finite(v, &format!("{path}[{i}]")))
+        }
+        _ => None,
     }
 }
 
@@ -405,7 +436,13 @@ impl Brain {
             };
             let w = motion::limit(&self.config.motion, action.wheels, slot.last, dt);
             let w = if command == GameCommand::Halt { WheelSpeeds { left: 0.0, right: 0.0 } } else { w };
-            if !self.output.commands.push(WheelCommand::new(r.id, w.left, w.right, action.kick)) {
+            // A non-finite number anywhere upstream (the world model, a configuration) never
+            // becomes a command: the robot is stopped and the tick says so.
+            let (w, kick) = finite_command(w, action.kick).unwrap_or_else(|| {
+                self.output.note(Note::CommandRefused { id: r.id });
+                (WheelSpeeds { left: 0.0, right: 0.0 }, None)
+            });
+            if !self.output.commands.push(WheelCommand::new(r.id, w.left, w.right, kick)) {
                 self.output.note(Note::RobotDropped { id: r.id });
                 continue;
             }
@@ -776,6 +813,26 @@ mod tests {
         let e = BrainConfig::from_toml("[field]\nlength = -1.0\nwidth = 1.0\ngoal_width = 0.4\ngoal_depth = 0.1\nwall_thickness = 0.05\n")
             .expect_err("impossible field");
         assert!(e.to_string().contains("field.length"), "{e}");
+    }
+
+    #[test]
+    fn a_non_finite_command_is_stopped() {
+        let w = WheelSpeeds { left: 0.4, right: 0.5 };
+        assert_eq!(finite_command(w, Some(1.0)), Some((w, Some(1.0))));
+        for bad in
+            [WheelSpeeds { left: f32::NAN, right: 0.5 }, WheelSpeeds { left: 0.1, right: f32::INFINITY }]
+        {
+            assert_eq!(finite_command(bad, None), None);
+        }
+        assert_eq!(finite_command(w, Some(f32::NAN)), None);
+    }
+
+    #[test]
+    fn a_configuration_with_a_non_finite_number_is_refused_by_name() {
+        let e = BrainConfig::from_toml("[motion]\nmax_speed_m_s = nan\n").expect_err("nan");
+        assert!(e.to_string().contains("motion.max_speed_m_s"), "{e}");
+        let e = BrainConfig::from_toml("[strategy.spar]\nw_ball = inf\n").expect_err("inf");
+        assert!(e.to_string().contains("strategy.spar.w_ball"), "{e}");
     }
 
     #[test]

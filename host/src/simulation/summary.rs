@@ -52,6 +52,8 @@ pub enum EventOut {
     GameStateRefused { reason: String },
     /// More of our robots than the brain holds; this one got no command.
     RobotDropped { robot: u8 },
+    /// A command with a non-finite number; the robot was stopped instead.
+    CommandRefused { robot: u8 },
     /// The brain's ball (field frame) at a tick, estimated for `t_estimate`, beside the true
     /// ball at the tick's sim time `t` (with `--trace`).
     BallEstimate {
@@ -99,6 +101,7 @@ impl EventOut {
                 Self::GameStateRefused { reason: error.to_string() }
             }
             Event::Brain(Note::RobotDropped { id }) => Self::RobotDropped { robot: id },
+            Event::Brain(Note::CommandRefused { id }) => Self::CommandRefused { robot: id },
             Event::Field(SimEvent::Touch { team, id, t }) => Self::Touch { team: color(team), robot: id, t },
             Event::Field(SimEvent::Kick { team, id, t }) => Self::Kick { team: color(team), robot: id, t },
             Event::Field(SimEvent::Contact { a, b, t, impulse_n_s }) => Self::Contact {
