@@ -302,7 +302,8 @@ impl Team {
     ) -> heapless::Vec<Role, MAX_ROBOTS> {
         let n = scene.ours.len().min(MAX_ROBOTS);
         let ball_x = scene.ball.x / scene.field.half_length();
-        let formation = roles::formation(&cfg.roles, n, ball_x, scene.score_diff);
+        let intruders = scene.theirs.iter().filter(|o| o.x < 0.0).count();
+        let formation = roles::formation(&cfg.roles, n, ball_x, scene.score_diff, intruders);
         let gk = &cfg.goalkeeper;
         let home = Vec2::new(goalkeeper::line_x(gk, scene), 0.0);
         let across = core::f32::consts::FRAC_PI_2;

@@ -41,6 +41,10 @@ pub struct RolesConfig {
     /// Leading by this many goals also adds a defender; trailing by as many, with the ball in
     /// their half, turns the defender into an attacker.
     pub score_margin: i32,
+    /// This many opponents in our half also add a defender (with four robots or more); off when
+    /// left out. Against `chaser` it measured no gain (seeds 5000–5059, 60 matches: +1.17 goals a
+    /// match off, +1.03 at 3, +0.52 at 4, +0.58 at 5; the intervals ±0.65).
+    pub intruders_for_defender: Option<usize>,
     /// A robot that changes role costs this much time in the assignment, s.
     pub swap_margin_s: f32,
     /// … and this much when the goalkeeper's role changes hands, s.
@@ -53,6 +57,7 @@ impl Default for RolesConfig {
             adaptive: true,
             deep_ball_x: -0.7,
             score_margin: 2,
+            intruders_for_defender: None,
             swap_margin_s: 0.5,
             goalkeeper_swap_margin_s: 3.0,
         }
@@ -65,8 +70,10 @@ pub type Formation = heapless::Vec<Role, MAX_ROBOTS>;
 /// The formation for `n` robots: goalkeeper, defender, then attackers (one robot: an attacker;
 /// two: goalkeeper and attacker). Adaptive: a second defender when the ball is deep in our half
 /// or we lead by the score margin; the defender goes forward when we trail by it and the ball is
-/// in their half. `ball_x` is the ball's x as a fraction of the half length (brain frame).
-pub fn formation(cfg: &RolesConfig, n: usize, ball_x: f32, score_diff: i32) -> Formation {
+/// in their half. `ball_x` is the ball's x as a fraction of the half length (brain frame);
+/// `intruders`: opponents in our half (the opponents' formation: as many as
+/// [`RolesConfig::intruders_for_defender`] bring a second defender too).
+pub fn formation(cfg: &RolesConfig, n: usize, ball_x: f32, score_diff: i32, intruders: usize) -> Formation {
     let mut f = Formation::new();
     let n = n.min(MAX_ROBOTS);
     let (goalies, mut defenders) = match n {
@@ -75,7 +82,10 @@ pub fn formation(cfg: &RolesConfig, n: usize, ball_x: f32, score_diff: i32) -> F
         _ => (1, 1),
     };
     if cfg.adaptive && n >= 4 {
-        if ball_x < cfg.deep_ball_x || score_diff >= cfg.score_margin {
+        if ball_x < cfg.deep_ball_x
+            || score_diff >= cfg.score_margin
+            || cfg.intruders_for_defender.is_some_and(|k| intruders >= k)
+        {
             defenders += 1;
         } else if score_diff <= -cfg.score_margin && ball_x > 0.0 {
             defenders -= 1;
@@ -188,33 +198,39 @@ mod tests {
     fn formations_by_robots_ball_and_score() {
         let cfg = RolesConfig::default();
         use Role::*;
-        assert_eq!(formation(&cfg, 1, 0.0, 0).as_slice(), &[Attacker]);
-        assert_eq!(formation(&cfg, 2, 0.0, 0).as_slice(), &[Goalkeeper, Attacker]);
+        assert_eq!(formation(&cfg, 1, 0.0, 0, 0).as_slice(), &[Attacker]);
+        assert_eq!(formation(&cfg, 2, 0.0, 0, 0).as_slice(), &[Goalkeeper, Attacker]);
         assert_eq!(
-            formation(&cfg, 5, 0.0, 0).as_slice(),
+            formation(&cfg, 5, 0.0, 0, 0).as_slice(),
             &[Goalkeeper, Defender, Attacker, Attacker, Attacker]
         );
         assert_eq!(
-            formation(&cfg, 5, -0.8, 0).as_slice(),
+            formation(&cfg, 5, -0.8, 0, 0).as_slice(),
             &[Goalkeeper, Defender, Defender, Attacker, Attacker]
         );
         assert_eq!(
-            formation(&cfg, 5, 0.0, 2).as_slice(),
+            formation(&cfg, 5, 0.0, 2, 0).as_slice(),
             &[Goalkeeper, Defender, Defender, Attacker, Attacker]
         );
         assert_eq!(
-            formation(&cfg, 5, 0.3, -2).as_slice(),
+            formation(&cfg, 5, 0.3, -2, 0).as_slice(),
             &[Goalkeeper, Attacker, Attacker, Attacker, Attacker]
         );
+        assert_eq!(formation(&cfg, 5, 0.0, 0, 4).as_slice(), formation(&cfg, 5, 0.0, 0, 0).as_slice());
+        let crowd = RolesConfig { intruders_for_defender: Some(4), ..cfg };
+        assert_eq!(
+            formation(&crowd, 5, 0.0, 0, 4).as_slice(),
+            &[Goalkeeper, Defender, Defender, Attacker, Attacker]
+        );
         let fixed = RolesConfig { adaptive: false, ..cfg };
-        assert_eq!(formation(&fixed, 5, -0.6, 3).as_slice(), formation(&cfg, 5, 0.0, 0).as_slice());
+        assert_eq!(formation(&fixed, 5, -0.6, 3, 0).as_slice(), formation(&cfg, 5, 0.0, 0, 0).as_slice());
     }
 
     #[test]
     fn roles_go_to_the_quickest_with_hysteresis() {
         let cfg = RolesConfig::default();
         use Role::*;
-        let f = formation(&cfg, 3, 0.0, 0);
+        let f = formation(&cfg, 3, 0.0, 0, 0);
         // Robot 2 is nearest the goal, robot 0 nearest the ball.
         let c = costs(&[[3.0, 2.0, 0.5], [2.0, 1.0, 1.5], [0.5, 1.5, 2.5]]);
         let none = [None; 3];
