@@ -366,6 +366,17 @@ pub(crate) mod tests {
     /// Runs `f` on a scene with the ball at `ball` moving at `velocity`, none of our robots, and
     /// opponents at `theirs`, on the RoboCup-99 field.
     pub fn scene_full(ball: Vec2, velocity: Vec2, theirs: &[Vec2], f: impl FnOnce(&Scene)) {
+        scene_of(ball, velocity, &[], theirs, f);
+    }
+
+    /// [`scene_full`] with our robots `ours`.
+    pub fn scene_of(
+        ball: Vec2,
+        velocity: Vec2,
+        ours: &[RobotBelief],
+        theirs: &[Vec2],
+        f: impl FnOnce(&Scene),
+    ) {
         let field = FieldGeometry::ROBOCUP99;
         let robot = RobotModel::CMUNITED99;
         let motion = MotionConfig::default();
@@ -373,7 +384,7 @@ pub(crate) mod tests {
             ball,
             ball_velocity: velocity,
             trajectory: None,
-            ours: &[],
+            ours,
             theirs,
             field: &field,
             robot: &robot,
@@ -402,9 +413,6 @@ pub(crate) mod tests {
 
     #[test]
     fn five_robots_play_one_goalkeeper_one_defender_and_attackers() {
-        let field = FieldGeometry::ROBOCUP99;
-        let robot = RobotModel::CMUNITED99;
-        let motion = MotionConfig::default();
         let ours = [
             belief(0, -1.2, 0.0),
             belief(1, -0.6, 0.1),
@@ -412,43 +420,34 @@ pub(crate) mod tests {
             belief(3, 0.2, -0.3),
             belief(4, 0.3, 0.1),
         ];
-        let s = Scene {
-            ball: Vec2::new(0.4, 0.1),
-            ball_velocity: Vec2::ZERO,
-            trajectory: None,
-            ours: &ours,
-            theirs: &[Vec2::new(0.9, 0.0)],
-            field: &field,
-            robot: &robot,
-            motion: &motion,
-            ball_radius_m: crate::geom::BallModel::GOLF.radius_m,
-            score_diff: 0,
-        };
-        let mut team = Team::default();
-        let cfg = StrategyConfig::default();
-        let plans = team.plan(&cfg, &s, &[], Restart::None);
-        let role = |id: u8| plans.iter().find(|p| p.id == id).map(|p| p.role);
-        assert_eq!(role(0), Some(Role::Goalkeeper));
-        assert_eq!(role(1), Some(Role::Defender));
-        let active = team.choice().expect("an action").active();
-        assert!([2, 3, 4].contains(&active), "{active}");
-        let shooters = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).count();
-        assert_eq!(shooters, 1, "one active agent: {plans:?}");
-        // The ablations: without the decision the attacker nearest the ball shoots.
-        let plans =
-            Team::default().plan(&StrategyConfig { variant: Variant::Cmu97, ..cfg }, &s, &[], Restart::None);
-        assert!(plans.iter().any(|p| p.id == 4 && matches!(p.task, Task::Shoot { .. })), "{plans:?}");
-        // A pinned role is kept.
-        let plans = Team::default().plan(&cfg, &s, &[(4, Role::Goalkeeper)], Restart::None);
-        assert_eq!(plans.iter().find(|p| p.id == 4).map(|p| p.role), Some(Role::Goalkeeper));
-        assert_eq!(plans.iter().filter(|p| p.role == Role::Goalkeeper).count(), 1, "{plans:?}");
+        scene_of(Vec2::new(0.4, 0.1), Vec2::ZERO, &ours, &[Vec2::new(0.9, 0.0)], |s| {
+            let mut team = Team::default();
+            let cfg = StrategyConfig::default();
+            let plans = team.plan(&cfg, s, &[], Restart::None);
+            let role = |id: u8| plans.iter().find(|p| p.id == id).map(|p| p.role);
+            assert_eq!(role(0), Some(Role::Goalkeeper));
+            assert_eq!(role(1), Some(Role::Defender));
+            let active = team.choice().expect("an action").active();
+            assert!([2, 3, 4].contains(&active), "{active}");
+            let shooters = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).count();
+            assert_eq!(shooters, 1, "one active agent: {plans:?}");
+            // The ablations: without the decision the attacker nearest the ball shoots.
+            let plans = Team::default().plan(
+                &StrategyConfig { variant: Variant::Cmu97, ..cfg },
+                s,
+                &[],
+                Restart::None,
+            );
+            assert!(plans.iter().any(|p| p.id == 4 && matches!(p.task, Task::Shoot { .. })), "{plans:?}");
+            // A pinned role is kept.
+            let plans = Team::default().plan(&cfg, s, &[(4, Role::Goalkeeper)], Restart::None);
+            assert_eq!(plans.iter().find(|p| p.id == 4).map(|p| p.role), Some(Role::Goalkeeper));
+            assert_eq!(plans.iter().filter(|p| p.role == Role::Goalkeeper).count(), 1, "{plans:?}");
+        });
     }
 
     #[test]
     fn kickoffs_and_stops_take_legal_places() {
-        let field = FieldGeometry::ROBOCUP99;
-        let robot = RobotModel::CMUNITED99;
-        let motion = MotionConfig::default();
         let ours = [
             belief(0, -1.2, 0.0),
             belief(1, -0.6, 0.1),
@@ -456,40 +455,30 @@ pub(crate) mod tests {
             belief(3, -0.2, -0.3),
             belief(4, -0.1, 0.0),
         ];
-        let s = Scene {
-            ball: Vec2::ZERO,
-            ball_velocity: Vec2::ZERO,
-            trajectory: None,
-            ours: &ours,
-            theirs: &[Vec2::new(0.3, 0.0)],
-            field: &field,
-            robot: &robot,
-            motion: &motion,
-            ball_radius_m: crate::geom::BallModel::GOLF.radius_m,
-            score_diff: 0,
-        };
-        let cfg = StrategyConfig::default();
-        let circle = cfg.restart.centre_circle_m;
-        let target = |t: Task| match t {
-            Task::Goto { target, .. } | Task::Cover { target, .. } => Some(target),
-            _ => None,
-        };
-        // Theirs: everyone in our half, outside the centre circle; nobody goes for the ball.
-        let plans = Team::default().plan(&cfg, &s, &[], Restart::Kickoff { ours: false });
-        for p in &plans {
-            let at = target(p.task).unwrap_or_else(|| panic!("{p:?} goes for the ball at their kickoff"));
-            assert!(at.x < 0.0 && at.length() > circle, "{p:?}");
-        }
-        // Ours: one kicker, the rest placed.
-        let plans = Team::default().plan(&cfg, &s, &[], Restart::Kickoff { ours: true });
-        let kickers: Vec<_> = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).collect();
-        assert_eq!(kickers.len(), 1, "{plans:?}");
-        assert!(plans.iter().filter_map(|p| target(p.task)).all(|at| at.x < 0.0 && at.length() > circle));
-        // Stop: every robot at the stop distance from the ball or further.
-        let plans = Team::default().plan(&cfg, &s, &[], Restart::Stop);
-        for p in &plans {
-            let at = target(p.task).unwrap_or_else(|| panic!("{p:?} goes for the ball under stop"));
-            assert!((at - s.ball).length() >= cfg.restart.stop_distance_m, "{p:?}");
-        }
+        scene_of(Vec2::ZERO, Vec2::ZERO, &ours, &[Vec2::new(0.3, 0.0)], |s| {
+            let cfg = StrategyConfig::default();
+            let circle = cfg.restart.centre_circle_m;
+            let target = |t: Task| match t {
+                Task::Goto { target, .. } | Task::Cover { target, .. } => Some(target),
+                _ => None,
+            };
+            // Theirs: everyone in our half, outside the centre circle; nobody goes for the ball.
+            let plans = Team::default().plan(&cfg, s, &[], Restart::Kickoff { ours: false });
+            for p in &plans {
+                let at = target(p.task).unwrap_or_else(|| panic!("{p:?} goes for the ball at their kickoff"));
+                assert!(at.x < 0.0 && at.length() > circle, "{p:?}");
+            }
+            // Ours: one kicker, the rest placed.
+            let plans = Team::default().plan(&cfg, s, &[], Restart::Kickoff { ours: true });
+            let kickers: Vec<_> = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).collect();
+            assert_eq!(kickers.len(), 1, "{plans:?}");
+            assert!(plans.iter().filter_map(|p| target(p.task)).all(|at| at.x < 0.0 && at.length() > circle));
+            // Stop: every robot at the stop distance from the ball or further.
+            let plans = Team::default().plan(&cfg, s, &[], Restart::Stop);
+            for p in &plans {
+                let at = target(p.task).unwrap_or_else(|| panic!("{p:?} goes for the ball under stop"));
+                assert!((at - s.ball).length() >= cfg.restart.stop_distance_m, "{p:?}");
+            }
+        });
     }
 }
