@@ -230,9 +230,10 @@ mod play {
             bail!("--opponent {opponent}: expected idle, chaser or wall")
         };
         ensure!((1..=5).contains(&robots), "--robots {robots}: expected 1 to 5");
+        let most = host::simulation::tournament::MAX_HALF_S;
         ensure!(
-            half_s.is_finite() && half_s > 0.0,
-            "--half-s {half_s}: expected a positive number of seconds"
+            half_s.is_finite() && half_s > 0.0 && half_s <= most,
+            "--half-s {half_s}: expected more than 0 and at most {most} s"
         );
         let config = SimConfig { seed, ..SimConfig::default() };
         let rules = sim::RefereeConfig { half_duration_s: half_s, ..demo::match_rules() };
@@ -317,7 +318,8 @@ mod play {
 
     pub fn fit_time(trials: u64, seed: u64) -> Result<()> {
         use host::control::time_estimate::{Features, TimeEstimate};
-        ensure!(trials >= 8, "--trials {trials}: at least 8");
+        const MOST_TRIALS: u64 = 100_000;
+        ensure!((8..=MOST_TRIALS).contains(&trials), "--trials {trials}: expected 8 to {MOST_TRIALS}");
         let brain = BrainConfig::default();
         // Fitting runs draw from their own seeds, disjoint from the ones the bench reports on.
         let first = host::simulation::trials::FIT_SEEDS.saturating_add(seed);

@@ -105,3 +105,20 @@ fn the_trace_carries_the_brains_ball_beside_the_truth() {
     let plain = String::from_utf8_lossy(&out.stdout);
     assert!(!plain.contains("ball_estimate"));
 }
+
+#[test]
+fn numbers_outside_their_ranges_are_refused_with_the_range() {
+    for (args, expect) in [
+        (vec!["play", "--half-s", "1e12"], "at most 3600"),
+        (vec!["fit-time", "--trials", "18446744073709551615"], "8 to 100000"),
+        (vec!["tournament", "--matches", "0"], "--matches 0"),
+        (vec!["tournament", "--shard", "2/2"], "--shard 2/2"),
+        (vec!["tournament", "--us", "chasr"], "chasr"),
+        (vec!["scenario", "/dev/zero"], "over 1048576 bytes"),
+    ] {
+        let out = cmunited(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} was accepted");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+}

@@ -102,6 +102,10 @@ pub struct FieldGeometry {
     pub wall_thickness: f32,
 }
 
+/// The range a field's length and width must lie in, m: from the smallest field a robot can
+/// play on to a little over a modern SSL division A field (12 m × 9 m).
+pub const FIELD_SIDE_M: (f32, f32) = (0.5, 15.0);
+
 /// The named field presets.
 pub const FIELD_PRESETS: [(&str, FieldGeometry); 3] =
     [("robocup99", FieldGeometry::ROBOCUP99), ("vss3", FieldGeometry::VSS3), ("vss5", FieldGeometry::VSS5)];
@@ -136,6 +140,16 @@ impl FieldGeometry {
         ])?;
         if self.goal_width >= self.width {
             return Err(GeometryError::GoalTooWide { goal_width: self.goal_width, width: self.width });
+        }
+        for (name, value) in [("field.length", self.length), ("field.width", self.width)] {
+            if !(FIELD_SIDE_M.0..=FIELD_SIDE_M.1).contains(&value) {
+                return Err(GeometryError::OutOfRange {
+                    name,
+                    value,
+                    lo: FIELD_SIDE_M.0,
+                    hi: FIELD_SIDE_M.1,
+                });
+            }
         }
         Ok(())
     }
@@ -187,6 +201,18 @@ pub enum GeometryError {
         name: &'static str,
         /// Its value.
         value: f32,
+    },
+    /// A dimension outside its physical range.
+    #[error("{name} = {value}: expected {lo} to {hi} m")]
+    OutOfRange {
+        /// The configuration key.
+        name: &'static str,
+        /// Its value.
+        value: f32,
+        /// The least allowed, m.
+        lo: f32,
+        /// The most allowed, m.
+        hi: f32,
     },
     /// The goal mouth is not narrower than the field.
     #[error("field.goal_width = {goal_width} is not narrower than field.width = {width}")]

@@ -94,6 +94,13 @@ struct ScenarioFile {
     robots: Vec<RobotSpec>,
 }
 
+/// The longest run a scenario may ask for, s of sim time (ten hours).
+pub const MAX_DURATION_S: f64 = 36_000.0;
+/// The fastest ball a scenario may start, m/s (a hard kick is 4–6 m/s; SSL caps shots at 6.5).
+pub const MAX_BALL_SPEED_M_S: f32 = 10.0;
+/// The largest scenario file read, bytes.
+pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
+
 /// A checked scenario, ready to run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -140,8 +147,18 @@ impl Scenario {
     /// The file cannot be read, is not valid TOML, has an unknown key, or a missing or
     /// impossible value; the message names the file and the key.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ScenarioError(format!("cannot read scenario {}: {e}", path.display())))?;
+        use std::io::Read;
+        let cannot =
+            |e: std::io::Error| ScenarioError(format!("cannot read scenario {}: {e}", path.display()));
+        let file = std::fs::File::open(path).map_err(cannot)?;
+        // Read at most one byte over the limit (a device like /dev/zero has no length to ask).
+        let mut bytes = Vec::new();
+        file.take(MAX_SCENARIO_BYTES + 1).read_to_end(&mut bytes).map_err(cannot)?;
+        if bytes.len() as u64 > MAX_SCENARIO_BYTES {
+            return err(format!("{}: over {MAX_SCENARIO_BYTES} bytes: not a scenario", path.display()));
+        }
+        let text = String::from_utf8(bytes)
+            .map_err(|_| ScenarioError(format!("{}: not UTF-8 text", path.display())))?;
         Self::parse(&text).map_err(|e| ScenarioError(format!("{}: {e}", path.display())))
     }
 
@@ -177,10 +194,16 @@ impl Scenario {
             }
         };
         let duration_s = match (file.duration_s, &referee) {
-            (Some(d), _) if !(d.is_finite() && d > 0.0) => {
-                return err(format!("duration_s = {d}: must be a positive number of seconds"));
+            (Some(d), _) if !(d.is_finite() && d > 0.0 && d <= MAX_DURATION_S) => {
+                return err(format!("duration_s = {d}: expected more than 0 and at most {MAX_DURATION_S} s"));
             }
             (Some(d), _) => d,
+            (None, Some(r)) if r.half_duration_s * f64::from(r.halves) > MAX_DURATION_S => {
+                return err(format!(
+                    "match: {} halves of {} s is over {MAX_DURATION_S} s of play",
+                    r.halves, r.half_duration_s
+                ));
+            }
             (None, Some(r)) => r.half_duration_s * f64::from(r.halves),
             (None, None) => return err("duration_s is missing (or give a [match] table)"),
         };
@@ -191,6 +214,13 @@ impl Scenario {
         let b = &file.ball;
         finite("ball.position", &b.position)?;
         finite("ball.velocity", &b.velocity)?;
+        let speed = b.velocity[0].hypot(b.velocity[1]);
+        if speed > MAX_BALL_SPEED_M_S {
+            return err(format!(
+                "ball.velocity = {:?}: {speed} m/s, expected at most {MAX_BALL_SPEED_M_S} m/s",
+                b.velocity
+            ));
+        }
         let r_ball = config.ball.radius;
         if b.position[0].abs() > hl - r_ball || b.position[1].abs() > hw - r_ball {
             return err(format!("ball.position = {:?} is outside the field", b.position));
@@ -350,6 +380,34 @@ pose = [0.4, 0.0, 180.0]
                 .contains("goal_width")
         );
         assert!(error_of(&GOOD.replace("[0.1, 0.0]", "[-0.38, 0.0]")).contains("overlaps the ball"));
+    }
+
+    #[test]
+    fn inputs_outside_their_ranges_are_refused_with_the_range() {
+        let e = error_of(&GOOD.replace("duration_s = 4.0", "duration_s = 1e12"));
+        assert!(e.contains("duration_s = 1000000000000") && e.contains("36000"), "{e}");
+        let m = GOOD.replace("duration_s = 4.0\n", "") + "[match]\nhalf_duration_s = 30000.0\nhalves = 2\n";
+        assert!(error_of(&m).contains("over 36000 s"), "{}", error_of(&m));
+        let e = error_of(
+            &GOOD.replace("position = [0.1, 0.0]", "position = [0.1, 0.0]\nvelocity = [500.0, 0.0]"),
+        );
+        assert!(e.contains("500 m/s") && e.contains("at most 10"), "{e}");
+        let e = error_of(&GOOD.replace(
+            "preset = \"vss3\"",
+            "length = 1e6\nwidth = 1.3\ngoal_width = 0.4\ngoal_depth = 0.1\nwall_thickness = 0.05",
+        ));
+        assert!(e.contains("field.length") && e.contains("0.5 to 15"), "{e}");
+        let e = error_of(&GOOD.replace(
+            "preset = \"vss3\"",
+            "length = 0.3\nwidth = 1.3\ngoal_width = 0.4\ngoal_depth = 0.1\nwall_thickness = 0.05",
+        ));
+        assert!(e.contains("field.length = 0.3"), "{e}");
+    }
+
+    #[test]
+    fn a_file_that_never_ends_is_refused_without_reading_it_all() {
+        let e = Scenario::load(Path::new("/dev/zero")).expect_err("/dev/zero");
+        assert!(e.0.contains("over 1048576 bytes"), "{e}");
     }
 
     #[test]
