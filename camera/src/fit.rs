@@ -31,6 +31,14 @@ pub struct FitReport {
 
 const N: usize = 11;
 
+/// A fit whose root-mean-square reprojection error is over this is refused, px: the points do
+/// not fit one camera (wrong pixels, or points mixed up).
+pub const MAX_RMS_PX: f32 = 5.0;
+/// Field points nearer each other than this are one point, m.
+const SAME_POINT_M: f32 = 1e-3;
+/// Field points whose spread across their main line is under this lie on one line, m.
+const LINE_SPREAD_M: f32 = 0.02;
+
 fn to_params(c: &Camera) -> [f64; N] {
     let [x, y, z] = c.position;
     let [a, b, g] = c.rotation;
@@ -68,13 +76,44 @@ fn residuals(base: &Camera, p: &[f64], points: &[(Vec3, Vec2)]) -> DVector<f64> 
 /// `initial` (its image size is kept).
 ///
 /// # Errors
-/// Fewer than 6 points, non-finite input, or a fit that does not converge to a finite camera.
+/// Fewer than 6 points, or fewer than 6 distinct field points, field points on one line,
+/// non-finite input, a fit that does not converge to a finite camera, or one whose
+/// root-mean-square error is over [`MAX_RMS_PX`] (the worst points named).
 pub fn fit(initial: &Camera, points: &[(Vec3, Vec2)]) -> Result<(Camera, FitReport), FitError> {
     if points.len() < 6 {
         return Err(FitError(format!("{} points given: the fit needs at least 6", points.len())));
     }
     if let Some((w, px)) = points.iter().find(|(w, px)| !w.is_finite() || !px.is_finite()) {
         return Err(FitError(format!("point {w} at pixel {px} is not finite")));
+    }
+    let mut distinct: Vec<Vec3> = Vec::new();
+    for (w, _) in points {
+        if distinct.iter().all(|d| d.distance(*w) >= SAME_POINT_M) {
+            distinct.push(*w);
+        }
+    }
+    if distinct.len() < 6 {
+        return Err(FitError(format!(
+            "only {} distinct field points among the {} given: the fit needs at least 6",
+            distinct.len(),
+            points.len()
+        )));
+    }
+    // The spread of the field points across their main direction (the smaller eigenvalue of
+    // their covariance in x, y): a line of points cannot fix a camera.
+    let n = distinct.len() as f32;
+    let mean = distinct.iter().copied().sum::<Vec3>() / n;
+    let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+    for d in &distinct {
+        let (x, y) = (d.x - mean.x, d.y - mean.y);
+        (a, b, c) = (a + x * x / n, b + x * y / n, c + y * y / n);
+    }
+    let small = (a + c) / 2.0 - (((a - c) / 2.0).powi(2) + b * b).sqrt();
+    if small.max(0.0).sqrt() < LINE_SPREAD_M {
+        return Err(FitError(format!(
+            "the field points lie on one line (spread across it {:.4} m, under {LINE_SPREAD_M} m): no camera fits that",
+            small.max(0.0).sqrt()
+        )));
     }
     let z0 = points[0].0.z;
     let height_held = points.iter().all(|(w, _)| (w.z - z0).abs() < 1e-6);
@@ -137,6 +176,15 @@ pub fn fit(initial: &Camera, points: &[(Vec3, Vec2)]) -> Result<(Camera, FitRepo
     if !rms.is_finite() {
         return Err(FitError("the fit left points behind the camera".into()));
     }
+    if rms > MAX_RMS_PX {
+        let mut worst: Vec<(usize, f32)> = errs.iter().copied().enumerate().collect();
+        worst.sort_by(|x, y| y.1.total_cmp(&x.1));
+        let named: Vec<String> = worst.iter().take(3).map(|(i, e)| format!("point[{i}] {e:.1} px")).collect();
+        return Err(FitError(format!(
+            "no camera fits these points: rms {rms:.1} px (over {MAX_RMS_PX} px); worst {}",
+            named.join(", ")
+        )));
+    }
     Ok((camera, FitReport { rms_px: rms, max_px: max, iterations, height_held }))
 }
 
@@ -198,6 +246,31 @@ mod tests {
         let init = Camera { position: [0.0, 0.0, 2.9], ..Camera::overhead_default() };
         let (_, rep) = fit(&init, &points(&t, &[0.0], 0.0)).expect("fits");
         assert!(rep.height_held && rep.rms_px < 0.05, "{rep:?}");
+    }
+
+    #[test]
+    fn degenerate_points_are_refused() {
+        let good = points(&truth(), &[0.0], 0.0);
+        // Six copies of one point.
+        let same = vec![good[0]; 6];
+        let e = fit(&Camera::overhead_default(), &same).expect_err("identical");
+        assert!(e.0.contains("only 1 distinct"), "{e}");
+        // Seven points on one line.
+        let line: Vec<_> = good.iter().copied().filter(|(w, _)| w.y == 0.0).collect();
+        assert!(line.len() >= 7);
+        let e = fit(&Camera::overhead_default(), &line).expect_err("collinear");
+        assert!(e.0.contains("one line"), "{e}");
+        // Pixels that belong to no camera.
+        let mut k = 7u32;
+        let random: Vec<_> = good
+            .iter()
+            .map(|(w, _)| {
+                k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+                (*w, Vec2::new((k >> 20) as f32 % 640.0, (k & 0xFFFF) as f32 % 480.0))
+            })
+            .collect();
+        let e = fit(&Camera::overhead_default(), &random).expect_err("random");
+        assert!(e.0.contains("no camera fits") && e.0.contains("worst point["), "{e}");
     }
 
     #[test]

@@ -16,6 +16,9 @@ pub use fit::{FitError, FitReport, fit};
 use glam::{Mat3, Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
+/// The largest image side a calibration may give, px (over any camera sold today: 16k).
+pub const MAX_IMAGE_SIDE: u32 = 16_384;
+
 /// A calibrated camera.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -98,6 +101,12 @@ impl Camera {
     pub fn validate(&self) -> Result<(), CalibrationError> {
         if self.width == 0 || self.height == 0 {
             return Err(CalibrationError(format!("image size {}x{} is empty", self.width, self.height)));
+        }
+        if self.width > MAX_IMAGE_SIDE || self.height > MAX_IMAGE_SIDE {
+            return Err(CalibrationError(format!(
+                "image size {}x{}: expected at most {MAX_IMAGE_SIDE} px a side",
+                self.width, self.height
+            )));
         }
         let named = [
             ("fx", self.fx),
@@ -211,6 +220,8 @@ mod tests {
         assert!(e.0.contains("zoom"), "{e}");
         let e = Camera::parse(&c.to_toml().replace("k1 = -0.05\n", "")).expect_err("missing key");
         assert!(e.0.contains("k1"), "{e}");
+        let e = Camera { width: 4_000_000_000, ..c }.validate().expect_err("huge image");
+        assert!(e.0.contains("at most 16384"), "{e}");
     }
 }
 
