@@ -182,7 +182,8 @@ fn a_robot_in_a_goal_is_pushed_out() {
 
 #[test]
 fn the_host_brain_plays_a_whole_5_v_5_match_against_chaser() {
-    let rules = RefereeConfig { half_duration_s: 15.0, ..demo::match_rules() };
+    // Seed 11's match has goals (4), so the goal checks below check something.
+    let rules = RefereeConfig { half_duration_s: 60.0, ..demo::match_rules() };
     let mut lp = SimLoop::new(
         SimConfig { seed: 11, ..SimConfig::default() },
         &demo::match_setup(5),
@@ -190,9 +191,9 @@ fn the_host_brain_plays_a_whole_5_v_5_match_against_chaser() {
     )
     .with_opponent(Opponent::Chaser)
     .with_referee(rules);
-    lp.run_until(100.0);
+    lp.run_until(200.0);
     assert!(lp.finished(), "the match did not end");
-    assert!((lp.sim.time() - 30.0).abs() < 0.01, "two halves of 15 s: {}", lp.sim.time());
+    assert!((lp.sim.time() - 120.0).abs() < 0.01, "two halves of 60 s: {}", lp.sim.time());
     let games: Vec<&GameEvent> =
         lp.events.iter().filter_map(|e| if let Event::Game(g) = e { Some(g) } else { None }).collect();
     assert_eq!(games.iter().filter(|g| matches!(g, GameEvent::HalfTime { .. })).count(), 1);
@@ -212,6 +213,34 @@ fn the_host_brain_plays_a_whole_5_v_5_match_against_chaser() {
             r.id,
             core.link().stats()
         );
+    }
+    // Every goal has its last touch recorded, and the summary reports it: own goals (a goal
+    // against a team last touched by that team) can be counted from outside.
+    assert_eq!(lp.goal_touches.len() as u32, goals, "a last touch for every goal");
+    assert!(goals > 0, "a match of 2 x 60 s with no goal checks nothing of the goals");
+    let json = host::simulation::summary::Summary::of(&lp, 0.0).to_json();
+    assert_eq!(json.matches("\"type\":\"goal\"").count() as u32, goals, "{json}");
+    // The goals in order, each with its last touch.
+    let mut rest = json.as_str();
+    for touch in &lp.goal_touches {
+        let at = rest.find("\"type\":\"goal\"").expect("a goal event");
+        rest = &rest[at..];
+        let end =
+            rest.find('}').map_or(rest.len(), |e| rest[e + 1..].find('}').map_or(rest.len(), |f| e + f + 2));
+        let event = &rest[..end];
+        let expect = match touch {
+            Some((team, robot)) => {
+                let name = if *team == TeamColor::Yellow { "yellow" } else { "blue" };
+                format!("\"last_touch\":{{\"team\":\"{name}\",\"robot\":{robot}}}")
+            }
+            None => "\"last_touch\":null".to_string(),
+        };
+        assert!(event.contains(&expect), "{event} lacks {expect}");
+        rest = &rest[1..];
+    }
+    // The full team plays: every one of our robots was given a role.
+    for id in 0..5 {
+        assert!(lp.brain.team().role(id).is_some(), "robot {id} has no role");
     }
 }
 
