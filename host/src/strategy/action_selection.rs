@@ -166,16 +166,13 @@ pub fn pr_shot_from(cfg: &SelectionConfig, scene: &Scene, p: Vec2) -> f32 {
     if p.x >= hx {
         return 0.0;
     }
-    let view = angles::View { from: p, axis: (goal - p).y.atan2((goal - p).x) };
-    let (a, b) = (view.angle_of(Vec2::new(hx, -hg)), view.angle_of(Vec2::new(hx, hg)));
-    let range = angles::Span { lo: a.min(b), hi: a.max(b) };
-    let radius = scene.robot.half_size_m + scene.ball_radius_m;
-    let mut shadows: heapless::Vec<angles::Span, { angles::MAX_SHADOWS }> = heapless::Vec::new();
-    for o in scene.theirs {
-        if let Some(s) = view.shadow(*o, radius, d) {
-            let _ = shadows.push(s);
-        }
-    }
+    let (view, range) = angles::mouth(p, Vec2::new(hx, -hg), Vec2::new(hx, hg));
+    let shadows = angles::shadows(
+        &view,
+        scene.theirs.iter().copied(),
+        scene.robot.half_size_m + scene.ball_radius_m,
+        d,
+    );
     let open = angles::free(range, &shadows).1 / range.width().max(1e-6);
     open * (-d / cfg.shot_range_m).exp()
 }
@@ -206,18 +203,17 @@ pub fn shot_target(scene: &Scene, from: Vec2) -> Vec2 {
     if from.x >= hx {
         return goal;
     }
-    let view = angles::View { from, axis: (goal - from).y.atan2((goal - from).x) };
-    let (a, b) = (view.angle_of(Vec2::new(hx, -hg)), view.angle_of(Vec2::new(hx, hg)));
+    let d = (goal - from).length();
+    let (view, posts) = angles::mouth(from, Vec2::new(hx, -hg), Vec2::new(hx, hg));
     // The ball must pass a post by its radius.
-    let inset = (scene.ball_radius_m / (goal - from).length().max(0.1)).min(0.5 * (a - b).abs());
-    let range = angles::Span { lo: a.min(b) + inset, hi: a.max(b) - inset };
-    let radius = scene.robot.half_size_m + scene.ball_radius_m;
-    let mut shadows: heapless::Vec<angles::Span, { angles::MAX_SHADOWS }> = heapless::Vec::new();
-    for o in scene.theirs {
-        if let Some(s) = view.shadow(*o, radius, (goal - from).length()) {
-            let _ = shadows.push(s);
-        }
-    }
+    let inset = (scene.ball_radius_m / d.max(0.1)).min(0.5 * posts.width());
+    let range = angles::Span { lo: posts.lo + inset, hi: posts.hi - inset };
+    let shadows = angles::shadows(
+        &view,
+        scene.theirs.iter().copied(),
+        scene.robot.half_size_m + scene.ball_radius_m,
+        d,
+    );
     let Some(open) = angles::free(range, &shadows).0 else { return goal };
     let dir = view.direction(open.middle());
     if dir.x <= 1e-3 {

@@ -63,6 +63,32 @@ impl View {
     }
 }
 
+/// The shadows, as `view` sees them, of discs of `radius` at `centres`, those within `within` m.
+pub fn shadows(
+    view: &View,
+    centres: impl IntoIterator<Item = Vec2>,
+    radius: f32,
+    within: f32,
+) -> heapless::Vec<Span, MAX_SHADOWS> {
+    let mut out = heapless::Vec::new();
+    for c in centres {
+        if let Some(s) = view.shadow(c, radius, within) {
+            // More shadows than the list holds: the rest are ignored (more than every robot).
+            let _ = out.push(s);
+        }
+    }
+    out
+}
+
+/// A goal mouth between the posts at `a` and `b` as seen from `from`: the view (its axis on the
+/// mouth's middle) and the span of directions between the posts.
+pub fn mouth(from: Vec2, a: Vec2, b: Vec2) -> (View, Span) {
+    let mid = (a + b) / 2.0 - from;
+    let view = View { from, axis: mid.y.atan2(mid.x) };
+    let (x, y) = (view.angle_of(a), view.angle_of(b));
+    (view, Span { lo: x.min(y), hi: x.max(y) })
+}
+
 /// The free parts of `range` once `shadows` are taken out: the widest one (if any is left) and
 /// the total free width, rad.
 pub fn free(range: Span, shadows: &[Span]) -> (Option<Span>, f32) {

@@ -85,14 +85,9 @@ impl Defending {
 pub fn widest_clear(cfg: &DefenderConfig, scene: &Scene, me: u8) -> Option<angles::Span> {
     let view = angles::View { from: scene.ball, axis: 0.0 };
     let radius = scene.robot.radius_m() + scene.ball_radius_m;
-    let mut shadows: heapless::Vec<angles::Span, { angles::MAX_SHADOWS }> = heapless::Vec::new();
     let others =
         scene.ours.iter().filter(|r| r.id != me).map(|r| r.position).chain(scene.theirs.iter().copied());
-    for p in others {
-        if let Some(s) = view.shadow(p, radius, cfg.clear_look_m) {
-            let _ = shadows.push(s);
-        }
-    }
+    let shadows = angles::shadows(&view, others, radius, cfg.clear_look_m);
     // Directions that run into a long wall within the look distance are not free either.
     let wall = scene.field.half_width() - scene.ball_radius_m;
     let cone = cfg.clear_cone_rad;

@@ -133,17 +133,10 @@ pub fn bisector_point(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) 
         // A ball on or behind our goal line: stand in front of it on the line.
         return clamp(Vec2::new(floor, b.y));
     }
-    let view = angles::View { from: b, axis: (centre - b).y.atan2((centre - b).x) };
-    let posts = [Vec2::new(-hx, -scene.field.half_goal()), Vec2::new(-hx, scene.field.half_goal())];
-    let (a, c) = (view.angle_of(posts[0]), view.angle_of(posts[1]));
-    let range = angles::Span { lo: a.min(c), hi: a.max(c) };
-    let reach = (b - centre).length();
-    let mut shadows: heapless::Vec<angles::Span, { angles::MAX_SHADOWS }> = heapless::Vec::new();
-    for p in blockers {
-        if let Some(s) = view.shadow(*p, scene.robot.half_size_m + scene.ball_radius_m, reach) {
-            let _ = shadows.push(s);
-        }
-    }
+    let hg = scene.field.half_goal();
+    let (view, range) = angles::mouth(b, Vec2::new(-hx, -hg), Vec2::new(-hx, hg));
+    let radius = scene.robot.half_size_m + scene.ball_radius_m;
+    let shadows = angles::shadows(&view, blockers.iter().copied(), radius, (b - centre).length());
     let open = angles::free(range, &shadows).0.unwrap_or(range);
     let u = view.direction(open.middle());
     // The first crossing of the ray b + t·u with the circle |p − centre| = R.

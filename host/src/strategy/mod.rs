@@ -225,6 +225,7 @@ impl Team {
         let goal = Vec2::new(scene.field.half_length(), 0.0);
         let mut others: heapless::Vec<(f32, u8), MAX_ROBOTS> = attackers
             .iter()
+            .filter(|_| cfg.supporters > 0)
             .filter(|a| {
                 choice.is_some_and(|c| {
                     c.active() != a.id && !matches!(c, Choice::Pass { to, .. } if to == a.id)
