@@ -163,8 +163,8 @@ pub fn shoot(
     Action { kick: snap_kick(cx, cfg, shot.pose, shot.turn_rate, shot.ball), ..action }
 }
 
-/// A kick for a ball on the kicker now, wherever the robot faces, when that kick is allowed
-/// (its path goes into their goal or ends in their half; never towards ours): for a robot under
+/// A kick for a ball on the kicker now, wherever the robot faces upfield, when that kick is
+/// allowed (its path goes into their goal or ends in their half; never towards ours): for a robot under
 /// pressure, or one that meets the ball while doing something else.
 pub fn snap_kick(cx: &Context, cfg: &ShootConfig, pose: Pose, turn_rate: f32, ball: Vec2) -> Option<f32> {
     let facing = Vec2::new(pose.heading.cos(), pose.heading.sin());
@@ -176,10 +176,13 @@ pub fn snap_kick(cx: &Context, cfg: &ShootConfig, pose: Pose, turn_rate: f32, ba
         along > 0.0 && along <= cx.contact_m() + lead && lateral < cfg.snap_lateral * cx.robot.half_size_m;
     let at_kick = pose.heading + turn_rate * cx.command_latency_s;
     let steady = turn_rate.abs() <= cfg.snap_max_turn_rate_rad_s;
-    if !(on_kicker && steady) {
+    let direction = Vec2::new(at_kick.cos(), at_kick.sin());
+    // Only upfield: off the walls into their half by the rolling model is a gamble on their
+    // restitution, taken through our own half.
+    if !(on_kicker && steady && direction.x > 0.0) {
         return None;
     }
-    strength(cx, cfg, ball, Vec2::new(at_kick.cos(), at_kick.sin()), 0.0)
+    strength(cx, cfg, ball, direction, 0.0)
 }
 
 /// Kick strengths tried, strongest first: a kick too strong to be allowed (it would come back
@@ -398,6 +401,27 @@ mod tests {
             assert_eq!(end, KickEnd::Ours);
             // Straight at their goal from in front of it.
             assert_eq!(kick_end(cx, cfg, Vec2::new(0.5, 0.0), Vec2::new(3.0, 0.0), 0.0), KickEnd::Theirs);
+        });
+    }
+
+    #[test]
+    fn a_snap_kick_towards_our_end_is_never_fired_even_when_the_walls_would_bring_it_back() {
+        with_context(|cx, cfg| {
+            // From the middle at 128°, full strength: by the rolling model it comes off the long
+            // wall and our end wall and stops in their half (a real one went into our goal).
+            let ball = Vec2::new(-0.04, -0.28);
+            let d = Vec2::new(128f32.to_radians().cos(), 128f32.to_radians().sin());
+            let v = d * cx.robot.kick_speed_m_s;
+            assert!(matches!(kick_end(cx, cfg, ball, v, 1.0), KickEnd::Field(p) if p.x > 0.0));
+            // A robot facing that way with the ball on its kicker does not snap-kick it.
+            let pose =
+                Pose { position: ball - d * cx.contact_m(), heading: 128f32.to_radians(), reversing: false };
+            assert_eq!(snap_kick(cx, cfg, pose, 0.0, ball), None);
+            // Turned upfield, it does.
+            let up = Vec2::new(1.0, 0.3).normalize();
+            let pose =
+                Pose { position: ball - up * cx.contact_m(), heading: up.y.atan2(up.x), reversing: false };
+            assert!(snap_kick(cx, cfg, pose, 0.0, ball).is_some());
         });
     }
 }

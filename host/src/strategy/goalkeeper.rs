@@ -14,8 +14,8 @@ use crate::{geom::Vec2, skills::Task};
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GoalkeeperConfig {
-    /// Above this speed towards our goal the ball counts as a shot and the goalie goes to its
-    /// entry point, m/s.
+    /// Above this speed towards our goal line, on a path into the goal, the ball counts as a
+    /// shot and the goalie goes to its entry point, m/s.
     pub shot_speed_m_s: f32,
     /// The arc the goalie stands on when there is no shot: its radius about the goal's centre,
     /// m.
@@ -159,20 +159,20 @@ pub fn bisector_point(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) 
 
 /// What the goalie at `me` does this tick.
 pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, blockers: &[Vec2]) -> Keeping {
-    let goal = Vec2::new(-scene.field.half_length(), 0.0);
     let side = if scene.ball.y >= 0.0 { 1.0 } else { -1.0 };
     let clear = Keeping::Clear { target: Vec2::new(0.0, side * scene.field.half_width()) };
     // A ball on the goalie's line or behind it cannot be got behind: it is blocked, not cleared
     // (turning round next to it would sweep it in with a corner).
     let clearable = in_box(cfg, scene, scene.ball) && scene.ball.x > line_x(cfg, scene) + cfg.clear_depth_m;
-    if clearable && (scene.ball - me).length() < cfg.engage_m && me.x < scene.ball.x {
-        return clear;
-    }
-    let towards_goal = scene.ball_velocity.dot((goal - scene.ball).normalize_or(Vec2::ZERO));
-    if towards_goal > cfg.shot_speed_m_s
+    // A shot first: the speed towards our goal line (a ball rolling in along the line near a
+    // post is one, whatever its angle to the goal's centre), on a path into the mouth.
+    if -scene.ball_velocity.x > cfg.shot_speed_m_s
         && let Some(entry) = entry_point(cfg, scene)
     {
         return Keeping::Save { entry };
+    }
+    if clearable && (scene.ball - me).length() < cfg.engage_m && me.x < scene.ball.x {
+        return clear;
     }
     if clearable && scene.ball_velocity.length() < cfg.clear_speed_m_s {
         // Out to the side of the ball, upfield: never across the front of our goal.
@@ -232,6 +232,14 @@ mod tests {
                 assert!(entry.y < 0.0 && entry.y > -0.12, "{entry}");
             }
             k => panic!("{k:?}"),
+        });
+        // A ball near a post rolling in along the line, slow towards the goal's centre but not
+        // towards the line, is one.
+        scene_with(Vec2::new(-hx + 0.12, -0.2), Vec2::new(-0.5, -0.1), |s| {
+            match keep(&cfg, s, Vec2::new(-1.3, 0.0), &[]) {
+                Keeping::Save { entry } => assert!(entry.y < -0.15, "{entry}"),
+                k => panic!("{k:?}"),
+            }
         });
         // The same ball going wide of the goal is no shot.
         let wide = (Vec2::new(-hx, -0.6) - from).normalize() * 2.0;
