@@ -3,8 +3,10 @@
 //! `qemu-panic` test image (the same loop, panicking on purpose after some frames) and checks
 //! that the panic handler brakes both motors and puts the bridge in standby.
 //!
-//! Needs `qemu-system-arm` and the images built by `scripts/build-firmware.sh`. Without them a
-//! test prints that it was skipped; with `REQUIRE_QEMU=1` (as `.ci/run` sets) it fails instead.
+//! Needs `qemu-system-arm` and the images built by `scripts/build-firmware.sh`. Without them the
+//! tests are reported as ignored, with the reason (`tests/build.rs` decides); with
+//! `REQUIRE_QEMU=1` or `CI` set (as in `.ci/run`) they run and fail on whatever is missing. An
+//! image older than the sources it is built from fails the test (rebuild it).
 
 use std::{
     collections::HashMap,
@@ -18,7 +20,7 @@ use std::{
 };
 
 use firmware::drive::DriveConfig;
-use proto::{CommandFlags, CommandFrame, FrameDecoder, RobotCommand, Telemetry, downlink};
+use proto::{CommandFlags, CommandFrame, FrameDecoder, RobotCommand, Telemetry, downlink, framing};
 
 /// The images' robot id and team (firmware/boards/qemu/src/app.rs).
 const ROBOT: u8 = 1;
@@ -105,20 +107,62 @@ fn accept(listener: &UnixListener, child: &mut Child, what: &str) -> UnixStream 
     }
 }
 
-/// The image and the emulator; `None` when the test is to be skipped (it fails instead with
-/// `REQUIRE_QEMU=1`).
-fn image_or_skip(test: &str, name: &str, env: &str) -> Option<(PathBuf, PathBuf)> {
-    match prerequisites(name, env) {
-        Ok(p) => Some(p),
-        Err(why) => {
-            if std::env::var_os("REQUIRE_QEMU").is_some_and(|v| v == "1") {
-                panic!("REQUIRE_QEMU=1 but the QEMU test cannot run: {why}");
+/// Every file the QEMU images are built from.
+fn image_sources() -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else {
+                out.push(p);
             }
-            eprintln!("SKIPPED {test}: {why}");
-            println!("SKIPPED {test}: {why}");
-            None
         }
     }
+    let root = workspace_root();
+    let mut out = Vec::new();
+    for d in ["proto/src", "firmware/src", "firmware/boards/qemu"] {
+        walk(&root.join(d), &mut out);
+    }
+    out.extend(
+        ["proto/Cargo.toml", "firmware/Cargo.toml", "firmware/boards/Cargo.toml"].map(|f| root.join(f)),
+    );
+    out
+}
+
+/// The image and the emulator; a test that runs without them, or with an image older than its
+/// sources, fails naming what is wrong.
+fn image(name: &str, env: &str) -> (PathBuf, PathBuf) {
+    let (elf, qemu) =
+        prerequisites(name, env).unwrap_or_else(|why| panic!("the QEMU test cannot run: {why}"));
+    let built = std::fs::metadata(&elf).and_then(|m| m.modified()).expect("image mtime");
+    if std::env::var_os(env).is_none() {
+        for src in image_sources() {
+            let changed = std::fs::metadata(&src).and_then(|m| m.modified()).expect("source mtime");
+            assert!(
+                changed <= built,
+                "{} is older than {}: run scripts/build-firmware.sh",
+                elf.display(),
+                src.display()
+            );
+        }
+    }
+    (elf, qemu)
+}
+
+/// A frame whose CRC bytes are changed and which is then COBS-encoded again: only the CRC
+/// check rejects it.
+fn crc_only_bad(team: u8, seq: u16, robots: &[RobotCommand]) -> Vec<u8> {
+    let mut f = CommandFrame { team, seq, ..Default::default() };
+    for r in robots {
+        f.robots.push(*r).expect("fits");
+    }
+    let mut raw = [0; downlink::MAX_LEN];
+    let n = f.encode(&mut raw).expect("encodes");
+    raw[n - 1] ^= 0x5A;
+    let mut out = [0; downlink::MAX_WIRE_LEN];
+    let w = framing::encode(&raw[..n], &mut out).expect("fits");
+    out[..w].to_vec()
 }
 
 fn start(elf: &Path, qemu: &Path) -> Qemu {
@@ -210,10 +254,12 @@ fn check_boot(q: &Qemu) -> HashMap<String, u32> {
 }
 
 #[test]
+#[cfg_attr(
+    qemu_missing,
+    ignore = "needs qemu-system-arm and the images of scripts/build-firmware.sh (.ci/run runs it)"
+)]
 fn firmware_image_in_qemu_drives_kicks_fails_safe_and_ignores_bad_frames() {
-    let Some((elf, qemu)) = image_or_skip("firmware_image_in_qemu", "qemu", "FIRMWARE_QEMU_ELF") else {
-        return;
-    };
+    let (elf, qemu) = image("qemu", "FIRMWARE_QEMU_ELF");
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let mut q = start(&elf, &qemu);
     eprintln!("firmware image: {}", elf.display());
@@ -293,8 +339,8 @@ fn firmware_image_in_qemu_drives_kicks_fails_safe_and_ignores_bad_frames() {
         assert_eq!(state.get(k), Some(&v), "braked {k}");
     }
 
-    // Phase 3: garbage, frames for another robot, for another team, stale and corrupted frames:
-    // nothing changes and nothing is taken.
+    // Phase 3: garbage, frames for another robot, for another team, corrupted frames, one that
+    // only the CRC rejects: nothing changes and nothing is taken.
     let mut corrupted = frame(TEAM, seq + 100, &[drive(ROBOT, 1500, 1500)]);
     corrupted[5] ^= 0x04;
     let bad: Vec<Vec<u8>> = vec![
@@ -306,6 +352,7 @@ fn firmware_image_in_qemu_drives_kicks_fails_safe_and_ignores_bad_frames() {
         corrupted,
         frame(TEAM, seq + 3, &[drive(ROBOT, 1500, 1500)])[..10].to_vec(),
         vec![0],
+        crc_only_bad(TEAM, seq + 4, &[drive(ROBOT, 1500, 1500)]),
     ];
     for _ in 0..5 {
         for b in &bad {
@@ -315,6 +362,47 @@ fn firmware_image_in_qemu_drives_kicks_fails_safe_and_ignores_bad_frames() {
     }
     let noise = drain(&q, Duration::from_millis(200));
     assert!(noise.is_empty(), "bad frames changed something: {noise:?}");
+
+    // Phase 4: a live link. Good frames (forward) every 20 ms; between them, with reverse and a
+    // kick: the last number again, older numbers, a newer one that only its CRC spoils, and a
+    // new number whose records are all for other robots. Only the good frames count: forward
+    // at the asked duty, never reverse, no kick.
+    let bad_cmd = RobotCommand { kick_power: 255, flags: CommandFlags::KICK, ..drive(ROBOT, -1500, -1500) };
+    let others = [
+        RobotCommand { robot_id: 0, ..bad_cmd },
+        RobotCommand { robot_id: 2, ..bad_cmd },
+        RobotCommand { robot_id: 4, ..bad_cmd },
+    ];
+    let base = seq + 1000;
+    let mut live = Vec::new();
+    for i in 0..12u16 {
+        let s = base + 2 * i;
+        q.radio.write_all(&frame(TEAM, s, &[drive(2, 9, 9), drive(ROBOT, 600, 600)])).expect("send");
+        live.extend(drain(&q, Duration::from_millis(10)));
+        for stale in [s, s.wrapping_sub(1), s.wrapping_sub(7)] {
+            q.radio.write_all(&frame(TEAM, stale, &[bad_cmd])).expect("send");
+        }
+        q.radio.write_all(&crc_only_bad(TEAM, s + 1, &[bad_cmd])).expect("send");
+        q.radio.write_all(&frame(TEAM, s + 1, &others)).expect("send");
+        live.extend(drain(&q, Duration::from_millis(10)));
+    }
+    let taken = live.iter().filter(|c| c.name == "rx").count();
+    assert!(taken >= 6, "the good frames were taken: {live:?}");
+    let wrong: Vec<&Change> = live
+        .iter()
+        .filter(|c| {
+            (c.name == "K" && c.value == 1) || (matches!(c.name.as_str(), "L.a" | "R.a") && c.value == 0)
+        })
+        .collect();
+    assert!(wrong.is_empty(), "a stale, CRC-spoilt or other robots' frame acted: {wrong:?}");
+    let mut state = HashMap::new();
+    apply(&mut state, &live);
+    assert_eq!(
+        state.get("L.pwm"),
+        Some(&(d.duty_for(600) as u32)),
+        "forward at the good frames' duty: {live:?}"
+    );
+    assert_eq!(state.get("R.pwm"), Some(&(d.duty_for(600) as u32)), "{live:?}");
 }
 
 /// The `qemu-panic` image runs the normal loop and panics after [`PANIC_AFTER_FRAMES`] frames,
@@ -322,10 +410,12 @@ fn firmware_image_in_qemu_drives_kicks_fails_safe_and_ignores_bad_frames() {
 /// must set both duties to zero, brake both motors, lower the kicker and then put the bridge in
 /// standby, at once; after that the image is halted and nothing changes any more.
 #[test]
+#[cfg_attr(
+    qemu_missing,
+    ignore = "needs qemu-system-arm and the images of scripts/build-firmware.sh (.ci/run runs it)"
+)]
 fn a_panic_in_the_firmware_brakes_both_motors_and_disables_the_bridge() {
-    let Some((elf, qemu)) = image_or_skip("panic_in_qemu", "qemu-panic", "FIRMWARE_QEMU_PANIC_ELF") else {
-        return;
-    };
+    let (elf, qemu) = image("qemu-panic", "FIRMWARE_QEMU_PANIC_ELF");
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let mut q = start(&elf, &qemu);
     eprintln!("firmware image: {}", elf.display());
