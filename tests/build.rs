@@ -22,7 +22,8 @@ fn main() {
         || std::env::var_os("CI").is_some_and(|v| !v.is_empty());
     let qemu = std::env::var_os("PATH")
         .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join("qemu-system-arm").is_file()));
-    if !required && !(qemu && images.iter().all(|i| i.is_file())) {
+    let present = qemu && images.iter().all(|i| i.is_file());
+    if !(required || present) {
         println!("cargo::rustc-cfg=qemu_missing");
     }
 }
