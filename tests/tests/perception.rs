@@ -55,8 +55,11 @@ fn ball_filter_accuracy_now_and_half_a_second_ahead() {
     }
     let (now, ahead) = (median(now_err), median(ahead_err));
     println!("ball position error, median: now {:.2} mm, 0.5 s ahead {:.1} mm", now * 1e3, ahead * 1e3);
-    assert!(now <= 0.01, "ball now: {now} m");
-    assert!(ahead <= 0.05, "ball 0.5 s ahead: {ahead} m");
+    // Measured (seeded, so the same on every machine): now 1.85 mm, 0.5 s ahead 9.0 mm. The
+    // bounds leave 60 % and 22 % of headroom; the one ahead is what a filter without its
+    // rolling friction breaks (a friction-free predict step gives 13.4 mm; scripts/mutants.sh).
+    assert!(now <= 0.003, "ball now: {now} m");
+    assert!(ahead <= 0.011, "ball 0.5 s ahead: {ahead} m");
 }
 
 #[test]
