@@ -59,12 +59,17 @@ for m in "${mutations[@]}"; do
   cp "$file" "$file.orig"
   replace "$file" "$text" "$repl"
   for t in $tests; do
-    if "$t" >>"$log" 2>&1; then
+    if "$t" >"$log.one" 2>&1; then
       echo "| $name | $t | **SURVIVED** |"
+      survived=$((survived + 1))
+    elif grep -q "could not compile" "$log.one"; then
+      # A mutation that does not build proves nothing.
+      echo "| $name | $t | **does not compile** |"
       survived=$((survived + 1))
     else
       echo "| $name | $t | killed |"
     fi
+    cat "$log.one" >>"$log"
   done
   mv "$file.orig" "$file"
 done
