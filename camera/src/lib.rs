@@ -11,6 +11,7 @@
 
 mod fit;
 pub mod pattern;
+pub mod text_file;
 
 pub use fit::{FitError, FitReport, fit};
 use glam::{Mat3, Vec2, Vec3};
@@ -74,8 +75,8 @@ impl Camera {
     /// # Errors
     /// The file cannot be read, has an unknown or missing key, or impossible values.
     pub fn load(path: &std::path::Path) -> Result<Self, CalibrationError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CalibrationError(format!("cannot read calibration {}: {e}", path.display())))?;
+        let text =
+            text_file::read(path, "camera calibration").map_err(|e| CalibrationError(e.to_string()))?;
         Self::parse(&text).map_err(|e| CalibrationError(format!("{}: {e}", path.display())))
     }
 
@@ -245,8 +246,7 @@ struct PointSpec {
 /// # Errors
 /// The file cannot be read or parsed, or a value is not finite.
 pub fn load_points(path: &std::path::Path) -> Result<Vec<(Vec3, Vec2)>, CalibrationError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CalibrationError(format!("cannot read points {}: {e}", path.display())))?;
+    let text = text_file::read(path, "points file").map_err(|e| CalibrationError(e.to_string()))?;
     let f: PointsFile =
         toml::from_str(&text).map_err(|e| CalibrationError(format!("{}: {e}", path.display())))?;
     f.point

@@ -386,8 +386,7 @@ mod play {
             shard,
             brain: match &a.config {
                 Some(path) => {
-                    let text = std::fs::read_to_string(path)
-                        .with_context(|| format!("cannot read {}", path.display()))?;
+                    let text = camera::text_file::read(path, "brain configuration")?;
                     BrainConfig::from_toml(&text).with_context(|| format!("{}", path.display()))?
                 }
                 None => BrainConfig::default(),
@@ -415,8 +414,7 @@ mod play {
         let parts = files
             .iter()
             .map(|f| {
-                let text =
-                    std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))?;
+                let text = camera::text_file::read(f, "tournament's --json output")?;
                 serde_json::from_str::<TournamentOut>(text.trim())
                     .with_context(|| format!("{}: not a tournament's --json output", f.display()))
             })

@@ -114,7 +114,10 @@ fn numbers_outside_their_ranges_are_refused_with_the_range() {
         (vec!["tournament", "--matches", "0"], "--matches 0"),
         (vec!["tournament", "--shard", "2/2"], "--shard 2/2"),
         (vec!["tournament", "--us", "chasr"], "chasr"),
-        (vec!["scenario", "/dev/zero"], "over 1048576 bytes"),
+        (vec!["scenario", "/dev/zero"], "over 1048576 bytes: not a scenario"),
+        (vec!["calibrate", "/dev/zero"], "over 1048576 bytes: not a points file"),
+        (vec!["tournament", "--config", "/dev/zero"], "over 1048576 bytes: not a brain configuration"),
+        (vec!["tournament", "merge", "/dev/zero"], "over 1048576 bytes: not a tournament's --json output"),
     ] {
         let out = cmunited(&args);
         let err = String::from_utf8_lossy(&out.stderr);

@@ -98,8 +98,6 @@ struct ScenarioFile {
 pub const MAX_DURATION_S: f64 = 36_000.0;
 /// The fastest ball a scenario may start, m/s (a hard kick is 4–6 m/s; SSL caps shots at 6.5).
 pub const MAX_BALL_SPEED_M_S: f32 = 10.0;
-/// The largest scenario file read, bytes.
-pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
 
 /// A checked scenario, ready to run.
 #[derive(Debug, Clone, PartialEq)]
@@ -147,18 +145,7 @@ impl Scenario {
     /// The file cannot be read, is not valid TOML, has an unknown key, or a missing or
     /// impossible value; the message names the file and the key.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        use std::io::Read;
-        let cannot =
-            |e: std::io::Error| ScenarioError(format!("cannot read scenario {}: {e}", path.display()));
-        let file = std::fs::File::open(path).map_err(cannot)?;
-        // Read at most one byte over the limit (a device like /dev/zero has no length to ask).
-        let mut bytes = Vec::new();
-        file.take(MAX_SCENARIO_BYTES + 1).read_to_end(&mut bytes).map_err(cannot)?;
-        if bytes.len() as u64 > MAX_SCENARIO_BYTES {
-            return err(format!("{}: over {MAX_SCENARIO_BYTES} bytes: not a scenario", path.display()));
-        }
-        let text = String::from_utf8(bytes)
-            .map_err(|_| ScenarioError(format!("{}: not UTF-8 text", path.display())))?;
+        let text = camera::text_file::read(path, "scenario").map_err(|e| ScenarioError(e.to_string()))?;
         Self::parse(&text).map_err(|e| ScenarioError(format!("{}: {e}", path.display())))
     }
 

@@ -72,9 +72,8 @@ impl ColorCalibration {
     /// # Errors
     /// The file cannot be read or parsed.
     pub fn load(path: &std::path::Path) -> Result<Self, CalibrationError> {
-        let text = std::fs::read_to_string(path).map_err(|e| CalibrationError::Read {
-            path: path.display().to_string(),
-            reason: e.to_string(),
+        let text = camera::text_file::read(path, "colour calibration").map_err(|e| {
+            CalibrationError::Read { path: path.display().to_string(), reason: e.to_string() }
         })?;
         Self::parse(&text)
     }
