@@ -73,7 +73,12 @@ fn robot_heading_accuracy_while_driving() {
             ball_velocity: (0.0, -0.5),
             robots: vec![RobotSetup { team: TeamColor::Yellow, id: 0, x: -0.7, y: -0.3, heading: 2.0 }],
         };
-        let mut lp = SimLoop::new(SimConfig { seed, ..SimConfig::default() }, &setup, BrainConfig::default());
+        // The robot chases the ball (no strategy), as when the figure was first measured: with the
+        // default team it shoots instead, and the figure would move with the strategy (2.64°
+        // there), not with the filter.
+        let mut config = BrainConfig::default();
+        config.strategy.variant = host::strategy::Variant::None;
+        let mut lp = SimLoop::new(SimConfig { seed, ..SimConfig::default() }, &setup, config);
         // The true heading at every step, to compare a belief with the truth at its own time.
         let mut truth: Vec<(f64, f32)> = Vec::new();
         while lp.sim.time() < 3.0 {
@@ -95,7 +100,7 @@ fn robot_heading_accuracy_while_driving() {
     }
     let m = median(errs);
     println!("our robot heading error, median while driving: {m:.2} deg");
-    // The target is 3°; measured 3.30° (host/README.md). The tail comes from runs in which the
+    // The target is 3°; measured 3.30° (host/README.md), chasing. The tail comes from runs in which the
     // robot's heading control falls into a limit cycle at speed (the heading swings ±0.3 rad at
     // about 6 Hz, and any estimate 43 ms late errs with it): a controller finding, not the
     // filter's. The bound here holds the estimate where it is.
