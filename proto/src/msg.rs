@@ -88,6 +88,9 @@ pub enum MsgError {
     /// A side that is neither +1 nor -1.
     #[error("side {0} is neither +1 nor -1")]
     Side(i8),
+    /// A restart's team that is none of 0 (none), 1 (yellow), 2 (blue).
+    #[error("restart team {0} is none of 0 (none), 1 (yellow), 2 (blue)")]
+    RestartTeam(u8),
 }
 
 /// The ball as seen in one frame.
@@ -352,8 +355,11 @@ impl GameState {
     /// A number that is no command, a restart team that is none of 0, 1, 2, or reserved bytes
     /// that are not zero.
     pub fn command(&self) -> Result<GameCommand, MsgError> {
-        if self.reserved != [0; 1] || self.for_team > 2 {
+        if self.reserved != [0; 1] {
             return Err(MsgError::Reserved { index: 255 });
+        }
+        if self.for_team > 2 {
+            return Err(MsgError::RestartTeam(self.for_team));
         }
         GameCommand::from_u8(self.command).ok_or(MsgError::Command(self.command))
     }
@@ -546,7 +552,7 @@ mod tests {
         assert_eq!(GameState { yellow_attacks: 0, ..g }.attack_sign(TeamColor::Blue), Err(MsgError::Side(0)));
         let k = GameState::new(GameCommand::Kickoff, 1.0).for_team(TeamColor::Blue);
         assert_eq!((k.command(), k.restart_team()), (Ok(GameCommand::Kickoff), Some(TeamColor::Blue)));
-        assert_eq!(GameState { for_team: 3, ..k }.command(), Err(MsgError::Reserved { index: 255 }));
+        assert_eq!(GameState { for_team: 3, ..k }.command(), Err(MsgError::RestartTeam(3)));
     }
 
     #[test]
