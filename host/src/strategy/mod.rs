@@ -474,12 +474,30 @@ pub(crate) mod tests {
             let kickers: Vec<_> = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).collect();
             assert_eq!(kickers.len(), 1, "{plans:?}");
             assert!(plans.iter().filter_map(|p| target(p.task)).all(|at| at.x < 0.0 && at.length() > circle));
-            // Stop: every robot at the stop distance from the ball or further.
-            let plans = Team::default().plan(&cfg, s, &[], Restart::Stop);
-            for p in &plans {
-                let at = target(p.task).unwrap_or_else(|| panic!("{p:?} goes for the ball under stop"));
-                assert!((at - s.ball).length() >= cfg.restart.stop_distance_m, "{p:?}");
-            }
         });
+        // Stop: every robot at the stop distance from the ball or further, on the field, the
+        // ball in the middle, against a wall or in a corner.
+        let (hx, hy) = (FieldGeometry::ROBOCUP99.half_length(), FieldGeometry::ROBOCUP99.half_width());
+        for ball in [
+            Vec2::ZERO,
+            Vec2::new(0.3, hy - 0.03),
+            Vec2::new(-hx + 0.03, -hy + 0.03),
+            Vec2::new(hx - 0.05, 0.1),
+        ] {
+            scene_of(ball, Vec2::ZERO, &ours, &[Vec2::new(0.3, 0.0)], |s| {
+                let cfg = StrategyConfig::default();
+                let plans = Team::default().plan(&cfg, s, &[], Restart::Stop);
+                for p in &plans {
+                    let Task::Cover { target: at, .. } = p.task else {
+                        panic!("{p:?} goes for the ball under stop")
+                    };
+                    assert!(
+                        (at - ball).length() >= cfg.restart.stop_distance_m,
+                        "{p:?} near the ball at {ball}"
+                    );
+                    assert!(at.x.abs() < hx && at.y.abs() < hy, "{p:?} off the field");
+                }
+            });
+        }
     }
 }
