@@ -11,6 +11,8 @@ fn main() {
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("workspace root").to_path_buf();
     let release = root.join("firmware/boards/target/thumbv7em-none-eabihf/release");
+    // The QEMU test looks for the images where this script does (the place stated once).
+    println!("cargo::rustc-env=QEMU_IMAGES_DIR={}", release.display());
     let image =
         |env: &str, name: &str| std::env::var_os(env).map_or_else(|| release.join(name), PathBuf::from);
     let images = [image("FIRMWARE_QEMU_ELF", "qemu"), image("FIRMWARE_QEMU_PANIC_ELF", "qemu-panic")];

@@ -71,9 +71,8 @@ fn workspace_root() -> PathBuf {
 /// The image `name` (or the one the environment variable `env` names) and the emulator, or why
 /// the test cannot run.
 fn prerequisites(name: &str, env: &str) -> Result<(PathBuf, PathBuf), String> {
-    let elf = std::env::var_os(env).map(PathBuf::from).unwrap_or_else(|| {
-        workspace_root().join("firmware/boards/target/thumbv7em-none-eabihf/release").join(name)
-    });
+    let elf =
+        std::env::var_os(env).map_or_else(|| Path::new(env!("QEMU_IMAGES_DIR")).join(name), PathBuf::from);
     if !elf.is_file() {
         return Err(format!("no firmware image at {} (run scripts/build-firmware.sh)", elf.display()));
     }
