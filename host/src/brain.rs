@@ -17,7 +17,7 @@ use crate::{
         motion::{self, MotionConfig, Pose},
     },
     filter::ball::Trajectory,
-    geom::{FieldGeometry, RobotModel, Vec2},
+    geom::{FieldGeometry, RobotModel, Vec2, wrap},
     skills::{self, Action, Context, SkillsConfig},
     strategy::{Plans, Scene, StrategyConfig, Team, Variant, restart::Restart, roles::Role},
     world::{RobotBelief, WorldConfig, WorldModel},
@@ -542,7 +542,11 @@ impl Brain {
     ) -> Action {
         let c = &self.config;
         let reversing = slot.last.left + slot.last.right < 0.0;
-        let pose = Pose { position: r.position, heading: r.heading, reversing };
+        // Steered on the heading the robot will have when this command has taken hold (the radio,
+        // then the motors' lag): a robot turning fast is steered on where it is going, not
+        // where it was (the wheels cannot reverse a turn sooner).
+        let lead = c.world.latency.command_latency_s as f32 + c.robot.motor_time_constant_s;
+        let pose = Pose { position: r.position, heading: wrap(r.heading + r.turn_rate * lead), reversing };
         let contest = !report && matches!(slot.task, Task::Shoot { .. });
         let mut obstacles = self.obstacles(r.id, contest);
         let ball = self.play_ball(!report);
@@ -643,8 +647,15 @@ impl Brain {
                             }
                             _ => ball,
                         };
-                        let shot =
-                            skills::shoot::Shot { pose, turn_rate: r.turn_rate, ball, meet, target, pressed };
+                        let shot = skills::shoot::Shot {
+                            pose,
+                            turn_rate: r.turn_rate,
+                            speed: r.velocity.dot(Vec2::new(r.heading.cos(), r.heading.sin())),
+                            ball,
+                            meet,
+                            target,
+                            pressed,
+                        };
                         skills::shoot::shoot(&cx, &skills.shoot, &shot, obstacles)
                     },
                     slot.t_star,

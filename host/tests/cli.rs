@@ -85,9 +85,17 @@ fn the_trace_carries_the_brains_ball_beside_the_truth() {
         v["events"].as_array().expect("events").iter().filter(|e| e["type"] == "ball_estimate").collect();
     let frames = v["frames"].as_u64().expect("frames");
     assert_eq!(traced.len() as u64, frames, "one estimate per tick");
-    // Seen, and near the truth (the estimate is for a moment ~3 ms before the tick, and the
-    // robot's touches throw it for a few frames: the median is what holds).
-    let mut errors: Vec<f64> = traced
+    // Seen while on the field (in a goal the robot that scored may stand over it), and near the
+    // truth (the estimate is for a moment ~3 ms before the tick, and the robot's touches throw
+    // it for a few frames: the median is what holds).
+    let half_length = f64::from(proto::geom::FieldGeometry::ROBOCUP99.half_length());
+    let on_field: Vec<_> = traced
+        .iter()
+        .filter(|e| e["true_position"][0].as_f64().is_some_and(|x| x.abs() < half_length))
+        .collect();
+    // The intercepting robot pushes the ball into the far goal after about 1.9 s (114 frames).
+    assert!(on_field.len() >= 60, "on the field in {} of {frames}", on_field.len());
+    let mut errors: Vec<f64> = on_field
         .iter()
         .filter(|e| e["seen"] == true)
         .map(|e| {
@@ -96,7 +104,12 @@ fn the_trace_carries_the_brains_ball_beside_the_truth() {
             d(0).hypot(d(1))
         })
         .collect();
-    assert!(errors.len() as f64 > 0.9 * frames as f64, "seen in {} of {frames}", errors.len());
+    assert!(
+        errors.len() as f64 > 0.9 * on_field.len() as f64,
+        "seen in {} of {}",
+        errors.len(),
+        on_field.len()
+    );
     errors.sort_by(f64::total_cmp);
     let median = errors[errors.len() / 2];
     assert!(median < 0.01, "median {median} m from the truth");

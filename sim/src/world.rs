@@ -381,7 +381,10 @@ impl Sim {
         let mut kick_dv = Vector::ZERO;
         for (r, high_s) in self.robots.iter_mut().zip(kick_high_s) {
             let body = &mut self.world.bodies[r.body];
+            // Forces and torques are kept by rapier from step to step until cleared, each by its
+            // own call: a torque left standing would keep turning the robot.
             body.reset_forces(false);
+            body.reset_torques(false);
             let (left, right, _) = r.hw.devices();
             apply_drive(body, &self.config.robot, (bridge(left), bridge(right)), dt);
             if high_s > 0.0 {
@@ -526,6 +529,7 @@ impl Sim {
         let b = &self.config.ball;
         let body = &mut self.world.bodies[self.ball];
         body.reset_forces(false);
+        body.reset_torques(false);
         let v = body.linvel();
         let speed = v.length();
         if speed <= b.rolling_deceleration * dt {

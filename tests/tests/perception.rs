@@ -100,9 +100,8 @@ fn robot_heading_accuracy_while_driving() {
     }
     let m = median(errs);
     println!("our robot heading error, median while driving: {m:.2} deg");
-    // The target is 3°; measured 3.30° (host/README.md), chasing. The tail comes from runs in which the
-    // robot's heading control falls into a limit cycle at speed (the heading swings ±0.3 rad at
-    // about 6 Hz, and any estimate 43 ms late errs with it): a controller finding, not the
-    // filter's. The bound here holds the estimate where it is.
-    assert!(m <= 3.5, "heading: {m} deg");
+    // The target is 3°; measured 0.84° (host/README.md), chasing. It was 3.30° while the
+    // simulator let a robot's torque stand from step to step: the heading swung ±0.3 rad at
+    // about 6 Hz with both wheels commanded alike, and any estimate 43 ms late erred with it.
+    assert!(m <= 1.2, "heading: {m} deg");
 }

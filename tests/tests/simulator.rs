@@ -303,7 +303,7 @@ fn rendering_changes_neither_the_radio_losses_nor_the_camera_noise() {
 fn a_scenario_hands_our_team_to_the_strategy_with_a_pinned_role() {
     let text = |strategy: &str, role: &str| {
         format!(
-            "duration_s = 3.0\nopponent = \"idle\"\nstrategy = \"{strategy}\"\n[ball]\nposition = [0.5, 0.2]\n\
+            "duration_s = 4.0\nopponent = \"idle\"\nstrategy = \"{strategy}\"\n[ball]\nposition = [0.5, 0.2]\n\
              [[robots]]\nteam = \"yellow\"\nid = 0\npose = [-1.2, 0.0, 0.0]\n\
              [[robots]]\nteam = \"yellow\"\nid = 1\npose = [0.3, -0.4, 0.0]\nrole = \"{role}\"\n\
              [[robots]]\nteam = \"yellow\"\nid = 2\npose = [-0.3, 0.3, 0.0]\n"

@@ -14,7 +14,9 @@ use sim::{GameEvent, RobotSetup, Setup, SimConfig};
 
 /// Our robot 0 at `robot` (field frame, we attack +x) facing `heading`, the ball at rest at
 /// `ball`; `give` hands it its task or role; runs `seconds`. Returns how far the ball went
-/// towards our goal at most (m, from where it started) and whether it went in.
+/// towards our goal at most (m, from where it started) and whether it went in, until the first
+/// goal (as a referee's restart would end the play: a goal scored at their end may bounce back
+/// out of the net and roll the length of the field).
 fn run(robot: Vec2, heading: f32, ball: Vec2, seconds: f64, give: impl FnOnce(&mut SimLoop)) -> (f32, bool) {
     let setup = Setup {
         ball_xy: (ball.x, ball.y),
@@ -24,13 +26,17 @@ fn run(robot: Vec2, heading: f32, ball: Vec2, seconds: f64, give: impl FnOnce(&m
     let mut lp = SimLoop::new(SimConfig::default(), &setup, BrainConfig::default());
     give(&mut lp);
     let mut back = 0.0f32;
-    while lp.sim.time() < seconds {
+    let first_goal = |lp: &SimLoop| {
+        lp.events.iter().find_map(|e| match e {
+            Event::Game(GameEvent::Goal { team, .. }) => Some(*team),
+            _ => None,
+        })
+    };
+    while lp.sim.time() < seconds && first_goal(&lp).is_none() {
         lp.step();
         back = back.max(ball.x - lp.sim.ball().x);
     }
-    let own =
-        lp.events.iter().any(|e| matches!(e, Event::Game(GameEvent::Goal { team: TeamColor::Blue, .. })));
-    (back, own)
+    (back, first_goal(&lp) == Some(TeamColor::Blue))
 }
 
 /// Balls over our half and the middle, near the walls too; the robot 20 cm upfield of each,
@@ -66,26 +72,24 @@ fn pushed_back(task: impl Fn(Vec2) -> Task, seconds: f64, allowed: f32) -> Vec<S
     bad
 }
 
-// The target is that no case pushes the ball back (issue 12). Today some do: a robot that must
-// go round the ball at close range dithers between the two tangents of the avoidance
-// (section 2.2) and turns fast beside the ball, and a corner sweeps it. These tests hold the
-// line at today's counts (measured at the commit that wrote them) so that it can only get
-// better; host/README.md gives the figures.
-const COVER_KNOWN: usize = 8;
-const SHOOT_KNOWN: usize = 6;
+// No case pushes the ball back (issue 12). Some did (8 covers, 6 shots) while the simulator let
+// a robot's torque stand from step to step and the controller steered on the heading the robot
+// had rather than the one it would have when the command took hold: a robot going round the
+// ball at close range turned past its way and swept the ball with a corner. (The shots'
+// count also took in goals that bounced back out of the net: a run now ends at its first goal.)
 
 #[test]
 fn a_cover_from_the_upfield_side_goes_round_the_ball() {
     // To a place on the ball's goal side, the straight way through the ball.
     let bad =
         pushed_back(|ball| Task::Cover { target: Vec2::new(ball.x - 0.35, ball.y), heading: 0.0 }, 4.0, 0.01);
-    assert!(bad.len() <= COVER_KNOWN, "{} cases push the ball back (known: {COVER_KNOWN})", bad.len());
+    assert!(bad.is_empty(), "{} cases push the ball back", bad.len());
 }
 
 #[test]
 fn a_shot_from_the_upfield_side_never_drives_the_ball_towards_our_goal() {
     let bad = pushed_back(|_| Task::Shoot { target: Vec2::new(1.37, 0.0) }, 6.0, 0.03);
-    assert!(bad.len() <= SHOOT_KNOWN, "{} cases push the ball back (known: {SHOOT_KNOWN})", bad.len());
+    assert!(bad.is_empty(), "{} cases push the ball back", bad.len());
 }
 
 #[test]

@@ -60,6 +60,12 @@ pub struct MotionConfig {
     pub arrive_heading_rad: f32,
     /// Turn-on-the-spot gain, 1/s.
     pub turn_gain: f32,
+    /// From a command to the wheels following it (radio, the firmware's tick, the motors' lag),
+    /// s: a turn goes on this long before it can be slowed.
+    pub turn_latency_s: f32,
+    /// The turn rate the wheels can shed per second, rad/s² (below what `max_accel_m_s2` gives
+    /// at the wheels, which the motors' lag does not quite follow).
+    pub turn_decel_rad_s2: f32,
     /// Backwards is taken only when it saves at least this much turning, rad.
     pub backward_margin_rad: f32,
     /// T̂ to a pose (stopping there with a heading).
@@ -85,6 +91,8 @@ impl Default for MotionConfig {
             arrive_distance_m: 0.012,
             arrive_heading_rad: 5f32.to_radians(),
             turn_gain: 5.0,
+            turn_latency_s: 0.12,
+            turn_decel_rad_s2: 60.0,
             backward_margin_rad: 0.35,
             time_estimate: TimeEstimate::POSE,
             reach_estimate: TimeEstimate::REACH,
@@ -280,14 +288,34 @@ fn drive_forward(
     } else {
         delta
     };
-    Drive { wheels: forward_only(delta, v), t_hat, arrived: false }
+    let wheels = cap_turn(cfg, robot.half_track_m, forward_only(delta, v), delta);
+    Drive { wheels, t_hat, arrived: false }
+}
+
+/// The fastest turn that can still stop within `error` rad of where it is: it goes on for
+/// `turn_latency_s` and then slows at `turn_decel_rad_s2`, so ω·L + ω²/(2α) = |error|, rad/s.
+/// Equation (1) alone turns at a rate set by the speed, not by the angle left: a robot that
+/// turns faster than this overshoots its heading by more than it had to go.
+pub fn stoppable_turn_rate(cfg: &MotionConfig, error: f32) -> f32 {
+    let (l, a) = (cfg.turn_latency_s.max(0.0), cfg.turn_decel_rad_s2.max(1e-3));
+    a * ((l * l + 2.0 * error.abs() / a).sqrt() - l)
+}
+
+/// `wheels` with their turning part (half their difference) cut to [`stoppable_turn_rate`] for
+/// a heading `error` rad away; their forward part (the mean) kept.
+fn cap_turn(cfg: &MotionConfig, half_track_m: f32, wheels: WheelSpeeds, error: f32) -> WheelSpeeds {
+    let forward = 0.5 * (wheels.left + wheels.right);
+    let most = stoppable_turn_rate(cfg, error) * half_track_m;
+    let turn = (0.5 * (wheels.right - wheels.left)).clamp(-most, most);
+    WheelSpeeds { left: forward - turn, right: forward + turn }
 }
 
 /// Turning on the spot towards a heading `error` rad away: wheels opposite, at the turn rate
 /// the error asks for (never so slow that stiction holds the wheels), for wheels
 /// `half_track_m` from the centre.
 pub fn turn_on_spot(cfg: &MotionConfig, half_track_m: f32, error: f32) -> WheelSpeeds {
-    let v = (cfg.turn_gain * error * half_track_m).clamp(-cfg.max_speed_m_s, cfg.max_speed_m_s);
+    let most = (stoppable_turn_rate(cfg, error) * half_track_m).min(cfg.max_speed_m_s);
+    let v = (cfg.turn_gain * error * half_track_m).clamp(-most, most);
     let v = v.signum() * v.abs().max(0.03);
     WheelSpeeds { left: -v, right: v }
 }

@@ -136,6 +136,9 @@ pub struct Shot {
     pub pose: Pose,
     /// Its turn rate, rad/s.
     pub turn_rate: f32,
+    /// Its speed along its heading, m/s (the kick is timed on it: a robot still gathering
+    /// speed closes the gap to the ball more slowly than the approach speed asks).
+    pub speed: f32,
     /// The ball now, m.
     pub ball: Vec2,
     /// Where the shooter meets it: where a moving ball will be when the robot gets there
@@ -207,7 +210,7 @@ fn steer(
     shot: &Shot,
     mut obstacles: heapless::Vec<Obstacle, MAX_OBSTACLES>,
 ) -> Action {
-    let Shot { pose, turn_rate, ball, meet, target, pressed } = *shot;
+    let Shot { pose, turn_rate, speed: moving_at, ball, meet, target, pressed } = *shot;
     let contact = cx.contact_m();
     let standoff = contact + cfg.standoff_gap_m;
     let half_size = cx.robot.half_size_m;
@@ -226,7 +229,8 @@ fn steer(
         let goal = Goal { target: ball, heading: None, arrive_in_s: Some(0.0), facing: Facing::Forward };
         return Action::drive(cx.drive(pose, &goal, &[]));
     }
-    if !lined_up
+    let facing_aim = facing.dot(aim) > cfg.alignment_rad.cos();
+    if !facing_aim
         && along > 0.0
         && along < standoff + cfg.turn_in_place_depth_m
         && lateral < cfg.turn_in_place_lateral * half_size
@@ -264,7 +268,9 @@ fn steer(
         arrive_in_s: Some(cfg.follow_through_m / speed),
         facing: Facing::Forward,
     };
-    let lead = cfg.kicker_reach_m + speed * cx.command_latency_s;
+    // The gap closes at the speed the robot has (a 10 ms pulse fired into air costs the
+    // recharge time), never faster than the speed asked for.
+    let lead = cfg.kicker_reach_m + moving_at.clamp(0.0, speed) * cx.command_latency_s;
     // Fired on the ball where it is now, wherever it was to be met.
     let now = (ball - pose.position).dot(aim);
     let on_kicker = now <= contact + lead && (now > 0.0 || meet == ball);
