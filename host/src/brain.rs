@@ -649,6 +649,7 @@ impl Brain {
                         };
                         let shot = skills::shoot::Shot {
                             pose,
+                            heading_now: r.heading,
                             turn_rate: r.turn_rate,
                             speed: r.velocity.dot(Vec2::new(r.heading.cos(), r.heading.sin())),
                             ball,
@@ -669,7 +670,8 @@ impl Brain {
         // when the kick is safe.
         let action = match (action.kick, ball) {
             (None, Some(b)) if !report && task != Task::Stop => {
-                Action { kick: skills::shoot::snap_kick(&cx, &skills.shoot, pose, r.turn_rate, b), ..action }
+                let now = Pose { heading: r.heading, ..pose };
+                Action { kick: skills::shoot::snap_kick(&cx, &skills.shoot, now, r.turn_rate, b), ..action }
             }
             _ => action,
         };

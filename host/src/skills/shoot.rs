@@ -132,8 +132,11 @@ pub fn aim(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> Vec2 {
 /// One shot's situation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Shot {
-    /// The shooter.
+    /// The shooter, as steered: its heading is the one it will have when a command takes hold
+    /// (see the brain's steering lead).
     pub pose: Pose,
+    /// Its heading now, rad (a kick leaves within the radio's latency: it is timed on this).
+    pub heading_now: f32,
     /// Its turn rate, rad/s.
     pub turn_rate: f32,
     /// Its speed along its heading, m/s (the kick is timed on it: a robot still gathering
@@ -163,7 +166,8 @@ pub fn shoot(
     if !shot.pressed || action.kick.is_some() {
         return action;
     }
-    Action { kick: snap_kick(cx, cfg, shot.pose, shot.turn_rate, shot.ball), ..action }
+    let now = Pose { heading: shot.heading_now, ..shot.pose };
+    Action { kick: snap_kick(cx, cfg, now, shot.turn_rate, shot.ball), ..action }
 }
 
 /// A kick for a ball on the kicker now, wherever the robot faces upfield, when that kick is
@@ -210,7 +214,7 @@ fn steer(
     shot: &Shot,
     mut obstacles: heapless::Vec<Obstacle, MAX_OBSTACLES>,
 ) -> Action {
-    let Shot { pose, turn_rate, speed: moving_at, ball, meet, target, pressed } = *shot;
+    let Shot { pose, heading_now, turn_rate, speed: moving_at, ball, meet, target, pressed } = *shot;
     let contact = cx.contact_m();
     let standoff = contact + cfg.standoff_gap_m;
     let half_size = cx.robot.half_size_m;
@@ -277,7 +281,7 @@ fn steer(
     // The kick leaves along the heading the robot will have when the command acts, which a
     // turning robot has not yet: a robot turning fast does not kick.
     let steady = turn_rate.abs() <= cfg.max_kick_turn_rate_rad_s;
-    let at_kick = pose.heading + turn_rate * cx.command_latency_s;
+    let at_kick = heading_now + turn_rate * cx.command_latency_s;
     let leaving = Vec2::new(at_kick.cos(), at_kick.sin()) * (cx.robot.kick_speed_m_s + speed);
     let kick = (on_kicker && steady && kick_allowed(cx, cfg, ball, leaving, false)).then_some(1.0);
     Action { wheels: cx.drive(pose, &goal, &[]), kick }
