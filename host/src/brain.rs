@@ -546,7 +546,8 @@ impl Brain {
         // then the motors' lag): a robot turning fast is steered on where it is going, not
         // where it was (the wheels cannot reverse a turn sooner).
         let lead = c.world.latency.command_latency_s as f32 + c.robot.motor_time_constant_s;
-        let pose = Pose { position: r.position, heading: wrap(r.heading + r.turn_rate * lead), reversing };
+        let led = r.turn_rate.signum() * (r.turn_rate.abs() - c.motion.lead_above_rad_s).max(0.0);
+        let pose = Pose { position: r.position, heading: wrap(r.heading + led * lead), reversing };
         let contest = !report && matches!(slot.task, Task::Shoot { .. });
         let mut obstacles = self.obstacles(r.id, contest);
         let ball = self.play_ball(!report);

@@ -66,6 +66,10 @@ pub struct MotionConfig {
     /// The turn rate the wheels can shed per second, rad/s² (below what `max_accel_m_s2` gives
     /// at the wheels, which the motors' lag does not quite follow).
     pub turn_decel_rad_s2: f32,
+    /// The brain steers on the heading a robot will have when a command takes hold, leading it
+    /// by its turn rate less this much, rad/s: the estimate of a robot turning slowly or not at
+    /// all is noise of about this size, which led would swing its heading by ±5°.
+    pub lead_above_rad_s: f32,
     /// Backwards is taken only when it saves at least this much turning, rad.
     pub backward_margin_rad: f32,
     /// T̂ to a pose (stopping there with a heading).
@@ -93,6 +97,7 @@ impl Default for MotionConfig {
             turn_gain: 5.0,
             turn_latency_s: 0.12,
             turn_decel_rad_s2: 60.0,
+            lead_above_rad_s: 1.0,
             backward_margin_rad: 0.35,
             time_estimate: TimeEstimate::POSE,
             reach_estimate: TimeEstimate::REACH,

@@ -234,7 +234,13 @@ fn steer(
         return Action::drive(cx.drive(pose, &goal, &[]));
     }
     let facing_aim = facing.dot(aim) > cfg.alignment_rad.cos();
+    // A robot whose corners would meet a wall as it turns (they reach its radius) cannot turn
+    // on the spot there: the corner jams against the wall. It goes back to the place behind
+    // the ball, which has room.
+    let room_to_turn =
+        (cx.half_extent - pose.position.abs()).min_element() > cx.robot.radius_m() + cx.motion.wall_gap_m;
     if !facing_aim
+        && room_to_turn
         && along > 0.0
         && along < standoff + cfg.turn_in_place_depth_m
         && lateral < cfg.turn_in_place_lateral * half_size
