@@ -5,7 +5,8 @@
 //! leaves the least of the goal open; teammates between the ball and the goal (the defenders)
 //! shadow part of it, and the goalie bisects the widest part they leave open (section 4: the
 //! goalkeeper and the defenders cover different angles). A slow ball in our box it clears, away
-//! from our goal.
+//! from our goal; a ball already behind its line, in the goal mouth, it blocks on the line at the
+//! ball (it cannot get behind it, and keeping off it would leave its way in open).
 
 use super::{Scene, angles};
 use crate::{geom::Vec2, skills::Task};
@@ -171,6 +172,13 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, blockers: &[Vec2]) 
     {
         return Keeping::Save { entry };
     }
+    // A ball behind the goalie's line, in the mouth: blocked on the line where it is (as a
+    // cover the goalie would keep a corner's reach off it and leave its way in open).
+    let x = line_x(cfg, scene);
+    let hg = scene.field.half_goal();
+    if scene.ball.x < x && scene.ball.y.abs() < hg + cfg.post_margin_m {
+        return Keeping::Save { entry: Vec2::new(x, scene.ball.y.clamp(-hg, hg)) };
+    }
     if clearable && (scene.ball - me).length() < cfg.engage_m && me.x < scene.ball.x {
         return clear;
     }
@@ -245,6 +253,26 @@ mod tests {
         let wide = (Vec2::new(-hx, -0.6) - from).normalize() * 2.0;
         scene_with(from, wide, |s| {
             assert!(matches!(keep(&cfg, s, Vec2::new(-1.3, 0.0), &[]), Keeping::Position { .. }))
+        });
+    }
+
+    #[test]
+    fn a_ball_behind_the_goalies_line_in_the_mouth_is_blocked_on_the_line() {
+        let cfg = GoalkeeperConfig::default();
+        let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
+        for (y, v) in [(-0.2f32, Vec2::ZERO), (0.1, Vec2::new(-0.2, 0.1)), (0.27, Vec2::ZERO)] {
+            scene_with(Vec2::new(-hx + 0.03, y), v, |s| match keep(&cfg, s, Vec2::new(-1.28, 0.0), &[]) {
+                Keeping::Save { entry } => {
+                    assert!((entry.x - line_x(&cfg, s)).abs() < 1e-5, "{entry}");
+                    let hg = s.field.half_goal();
+                    assert!((entry.y - y.clamp(-hg, hg)).abs() < 1e-5, "{entry}");
+                }
+                k => panic!("ball at y {y}: {k:?}"),
+            });
+        }
+        // Outside the mouth (beyond the post margin) it is not.
+        scene_with(Vec2::new(-hx + 0.03, 0.35), Vec2::ZERO, |s| {
+            assert!(!matches!(keep(&cfg, s, Vec2::new(-1.28, 0.0), &[]), Keeping::Save { .. }))
         });
     }
 
