@@ -98,10 +98,16 @@ fn robot_heading_accuracy_while_driving() {
             errs.push(host::geom::wrap(r.heading - at).abs().to_degrees());
         }
     }
+    let mut sorted = errs.clone();
+    sorted.sort_by(f32::total_cmp);
+    let p90 = sorted[sorted.len() * 9 / 10];
     let m = median(errs);
-    println!("our robot heading error, median while driving: {m:.2} deg");
+    println!("our robot heading error while driving: median {m:.2} deg, 90th percentile {p90:.2} deg");
     // The target is 3°; measured 0.84° (host/README.md), chasing. It was 3.30° while the
     // simulator let a robot's torque stand from step to step: the heading swung ±0.3 rad at
     // about 6 Hz with both wheels commanded alike, and any estimate 43 ms late erred with it.
     assert!(m <= 1.2, "heading: {m} deg");
+    // Issue 11 asks 5° at the 90th percentile; measured 2.26° (it was 11.6° with the torque
+    // standing from step to step).
+    assert!(p90 <= 3.0, "heading, 90th percentile: {p90} deg");
 }
