@@ -13,8 +13,8 @@
 //!   opponent: σ((t_opp − t_us) / τ), where t_us is the motion controller's T̂ to the place
 //!   behind the ball, t_opp the nearest opponent's distance to the ball over an assumed speed,
 //!   σ the logistic function and τ [`SelectionConfig::margin_s`];
-//! - *the shot*: the fraction of their goal mouth that the shooter sees free of opponents, times
-//!   exp(−distance / shot range);
+//! - *the shot*: the fraction of their goal mouth that the shooter sees free of opponents (at
+//!   least [`SelectionConfig::min_open_fraction`]), times exp(−distance / shot range);
 //! - *the pass*: for every opponent, σ((t_opp − t_ball) / τ) at the point of the pass line
 //!   nearest it (t_ball: the ball's time to get there at the pass speed; t_opp: the opponent's,
 //!   at the assumed speed), times exp(−length / pass range);
@@ -56,6 +56,11 @@ pub struct SelectionConfig {
     pub keep_bonus: f32,
     /// The least time an action can take, s (keeps the value finite at the ball).
     pub min_time_s: f32,
+    /// The least open fraction of their goal a shot is given: a goal the opponents shadow
+    /// wholly now still leaves a chance (they move; the ball deflects). Without it every action
+    /// is worth zero behind a wall of opponents, and the choice of the active agent among equal
+    /// zeros is arbitrary: a far robot could be sent while the nearest stood by.
+    pub min_open_fraction: f32,
 }
 
 impl Default for SelectionConfig {
@@ -71,6 +76,7 @@ impl Default for SelectionConfig {
             pass_min_x: -0.3,
             keep_bonus: 2.0,
             min_time_s: 0.1,
+            min_open_fraction: 0.05,
         }
     }
 }
@@ -173,7 +179,7 @@ pub fn pr_shot_from(cfg: &SelectionConfig, scene: &Scene, p: Vec2) -> f32 {
         scene.robot.half_size_m + scene.ball_radius_m,
         d,
     );
-    let open = angles::free(range, &shadows).1 / range.width().max(1e-6);
+    let open = (angles::free(range, &shadows).1 / range.width().max(1e-6)).max(cfg.min_open_fraction);
     open * (-d / cfg.shot_range_m).exp()
 }
 
@@ -328,6 +334,23 @@ mod tests {
             });
             // Further from the goal, a worse shot.
             assert!(pr_shot_from(&cfg, s, Vec2::new(-0.5, 0.0)) < open);
+        });
+    }
+
+    #[test]
+    fn behind_a_wall_of_opponents_the_nearest_attacker_still_goes() {
+        let cfg = SelectionConfig::default();
+        let ball = Vec2::new(0.0, 0.0);
+        // One opponent just upfield of the ball shadows the whole goal from it.
+        scene_full(ball, Vec2::ZERO, &[Vec2::new(0.2, 0.0)], |s| {
+            let pose = |x: f32, y: f32| Pose { position: Vec2::new(x, y), heading: 0.0, reversing: false };
+            // The far one last: among equal values the selection would take it.
+            let attackers =
+                [Attacker { id: 1, pose: pose(-0.3, 0.0) }, Attacker { id: 2, pose: pose(-1.0, 0.5) }];
+            let all = candidates(&cfg, s, &attackers);
+            assert!(all.iter().all(|c| c.value() > 0.0), "{all:?}");
+            let best = select(&all, None, cfg.keep_bonus).expect("a choice");
+            assert_eq!(best.choice.active(), 1, "{all:?}");
         });
     }
 }
