@@ -5,7 +5,8 @@
 //!
 //! `cargo bench -p host --bench motion_trials` (`TRIALS_SCALE=0.2` for a fifth of the trials;
 //! `FAMILIES=goto,obstacles,intercept,shoot,keeper` for some of them; `SEED_OFFSET=100000` for seeds
-//! of one's own, to tune on).
+//! of one's own, to tune on; `BRAIN_CONFIG=FILE.toml` for a brain configured as `--config` does).
+//! Shoot trial k has seed `SEED_OFFSET + 30000 + k`.
 
 use std::collections::BTreeMap;
 
@@ -44,7 +45,23 @@ fn main() {
         1.0
     });
     let n = |k: u64| ((k as f64 * scale).ceil() as u64).max(1);
-    let brain = BrainConfig::default();
+    let brain = match std::env::var_os("BRAIN_CONFIG") {
+        None => BrainConfig::default(),
+        Some(path) => {
+            let path = std::path::Path::new(&path);
+            let parsed =
+                camera::text_file::read(path, "brain configuration").map_err(|e| e.to_string()).and_then(
+                    |text| BrainConfig::from_toml(&text).map_err(|e| format!("{}: {e}", path.display())),
+                );
+            match parsed {
+                Ok(b) => b,
+                Err(e) => {
+                    eprintln!("BRAIN_CONFIG: {e}");
+                    std::process::exit(2);
+                }
+            }
+        }
+    };
     let families =
         std::env::var("FAMILIES").unwrap_or_else(|_| "goto,obstacles,intercept,shoot,keeper".into());
     let wanted = |f: &str| families.split(',').any(|w| w.trim() == f);

@@ -60,8 +60,10 @@ pub struct MotionConfig {
     pub arrive_heading_rad: f32,
     /// Turn-on-the-spot gain, 1/s.
     pub turn_gain: f32,
-    /// From a command to the wheels following it (radio, the firmware's tick, the motors' lag),
-    /// s: a turn goes on this long before it can be slowed.
+    /// How long a turn is taken to go on before it can be slowed, s: the command's latency and
+    /// the motors' lag (93 ms on the simulator) and about a frame more. The brain already steers
+    /// on the heading led by that latency (`lead_above_rad_s`); this keeps a margin on top, and
+    /// the shoot trials are flat in it from 0 to 0.16 s (host/README.md).
     pub turn_latency_s: f32,
     /// The turn rate the wheels can shed per second, rad/s² (below what `max_accel_m_s2` gives
     /// at the wheels, which the motors' lag does not quite follow).
