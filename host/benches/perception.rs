@@ -71,7 +71,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             t += 1.0 / 60.0;
             next.t_capture_s = t;
-            world.update(black_box(&next), TeamColor::Yellow, 1.0);
+            world.update(black_box(&next), TeamColor::Yellow, 1.0, None);
             world.record_commands((0..5).map(|id| (id, 0.5, 0.6)));
         })
     });

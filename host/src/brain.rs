@@ -380,8 +380,21 @@ impl Brain {
 
     /// One tick: takes a camera frame and the game state; returns a command for each of our
     /// robots seen, and the notes. A frame that fails its check is not used (no commands, a
-    /// note); a game state that fails its check halts every robot (a note).
+    /// note); a game state that fails its check halts every robot (a note). The frame is taken
+    /// to have arrived the configured vision latency after its capture: a loop that knows
+    /// when it arrived calls [`Brain::tick_at`].
     pub fn tick(&mut self, frame: &DetectionFrame, game: &GameState) -> &TickOutput {
+        self.tick_at(frame, game, None)
+    }
+
+    /// [`Brain::tick`] for a frame that reached the brain at `received_s` (s, the frames'
+    /// clock; see [`WorldModel::update`]): the world model's present, and the commands' time.
+    pub fn tick_at(
+        &mut self,
+        frame: &DetectionFrame,
+        game: &GameState,
+        received_s: Option<f64>,
+    ) -> &TickOutput {
         self.output.notes.clear();
         self.output.commands = CommandSet::empty(self.world.now_s);
         if let Err(error) = frame.check() {
@@ -398,7 +411,7 @@ impl Brain {
                 GameCommand::Halt
             }
         };
-        self.world.update(frame, self.config.team, self.attack_sign);
+        self.world.update(frame, self.config.team, self.attack_sign, received_s);
         let now = self.world.now_s;
         if let Some(b) = self.world.ball {
             self.last_ball = Some((b, now));

@@ -26,17 +26,20 @@ pub enum LoopError {
     Sink(#[from] SinkError),
 }
 
-/// One turn: the brain ticks on `frame` under `game`, and its commands go to `sink`.
+/// One turn: the brain ticks on `frame`, which reached it at `received_s` (s, the frames'
+/// clock; `None` when the loop cannot say, see [`Brain::tick_at`]), under `game`, and its
+/// commands go to `sink`.
 ///
 /// # Errors
 /// The sink failed (the brain has ticked; its output is in [`Brain::output`]).
 pub fn cycle<'b, K: CommandSink + ?Sized>(
     brain: &'b mut Brain,
     frame: &DetectionFrame,
+    received_s: Option<f64>,
     game: &GameState,
     sink: &mut K,
 ) -> Result<(&'b TickOutput, SinkReport), SinkError> {
-    let out = brain.tick(frame, game);
+    let out = brain.tick_at(frame, game, received_s);
     let report = sink.send(&out.commands)?;
     Ok((brain.output(), report))
 }
@@ -80,7 +83,7 @@ where
             }
             Err(e) => return Err(e.into()),
         };
-        let (out, report) = cycle(brain, &frame, game, sink)?;
+        let (out, report) = cycle(brain, &frame, None, game, sink)?;
         each(out, &report);
         stats.ticks += 1;
     }

@@ -63,9 +63,16 @@ pub struct WorldModel {
     pub ours: Vec<RobotBelief>,
     /// Opponents (position only, now).
     pub theirs: Vec<Vec2>,
-    /// The present time: the latest frame's capture time plus the vision latency, s.
+    /// The present time: when the latest frame reached the brain (its capture time plus the
+    /// vision latency, when the loop cannot say), s.
     pub now_s: f64,
+    /// The latest frame's latency, capture to `now_s`, s.
+    pub latency_s: f64,
 }
+
+/// An arrival time later than this after the frame's capture is not believed (a clock
+/// stepped, a stale frame): the configured latency is taken instead, s.
+pub const MAX_VISION_LATENCY_S: f64 = 0.5;
 
 impl WorldModel {
     /// An empty model with `config`, for our robots built as `robot` on `field`.
@@ -86,13 +93,26 @@ impl WorldModel {
     }
 
     /// Takes a camera frame for team `us`, attacking the field's +x goal when `attack_sign`
-    /// is +1 and its -x goal when -1.
-    pub fn update(&mut self, frame: &DetectionFrame, us: TeamColor, attack_sign: f32) {
+    /// is +1 and its -x goal when -1, that reached the brain at `received_s` (s, the frames'
+    /// clock): the beliefs are given for then. Without an arrival time (`None`), or with one
+    /// before the capture or more than [`MAX_VISION_LATENCY_S`] after it, the frame is taken
+    /// to have arrived [`LatencyConfig::vision_latency_s`] after its capture.
+    pub fn update(
+        &mut self,
+        frame: &DetectionFrame,
+        us: TeamColor,
+        attack_sign: f32,
+        received_s: Option<f64>,
+    ) {
         let flip = AttackFrame::new(attack_sign);
         self.frame = flip;
         let t = frame.t_capture_s;
-        let now = t + self.config.latency.vision_latency_s;
+        let now = match received_s {
+            Some(r) if (t..=t + MAX_VISION_LATENCY_S).contains(&r) => r,
+            _ => t + self.config.latency.vision_latency_s,
+        };
         self.now_s = now;
+        self.latency_s = now - t;
         let filter = self.ball_filter.get_or_insert_with(|| BallFilter::new(self.config.ball, self.field));
         filter.update(t, frame.ball().map(|b| Vec2::new(b.x_m, b.y_m)));
         self.tracker.update(frame);

@@ -32,9 +32,16 @@ pub struct BallFilterConfig {
     pub max_ball_speed_m_s: f32,
     /// Without a measurement for this long the ball is unseen, s.
     pub lost_after_s: f64,
-    /// Restitution of the walls in prediction: the share of the normal speed kept
-    /// (dimensionless).
+    /// Restitution of the walls (the goals' included): the share of the normal speed a
+    /// bounce keeps (dimensionless; the simulator's walls and ball both have 0.6).
     pub wall_restitution: f32,
+    /// Friction of a bounce: the along-wall speed loses this times the normal speed, at most
+    /// a third of itself (a rolling disc's limit; dimensionless, fitted to the simulator:
+    /// 0.15, its ball's and walls' friction averaged).
+    pub wall_friction: f32,
+    /// Standard deviation of the along-wall speed after a bounce, as a share of it (the
+    /// ball's spin, which the filter does not track; dimensionless).
+    pub bounce_sigma: f32,
     /// Ball radius, m.
     pub radius_m: f32,
     /// Below this speed the ball is at rest: its velocity is zero, in the filter and in the
@@ -53,6 +60,8 @@ impl Default for BallFilterConfig {
             max_ball_speed_m_s: 8.0,
             lost_after_s: 0.5,
             wall_restitution: 0.6,
+            wall_friction: 0.15,
+            bounce_sigma: 0.1,
             radius_m: BallModel::GOLF.radius_m,
             rest_speed_m_s: 1e-3,
         }
@@ -87,6 +96,9 @@ pub struct BallFilter {
 
 /// Most outliers in a row the filter remembers to decide on a restart.
 const MAX_PENDING: usize = 8;
+
+/// Most steps one prediction between frames is cut into (a long gap is coarser).
+const MAX_SUBSTEPS: f32 = 16.0;
 
 impl BallFilter {
     /// A filter that has seen nothing.
@@ -161,16 +173,29 @@ impl BallFilter {
         };
         let dt = (t_s - self.t) as f32;
         if dt > 0.0 {
-            // Rolling friction as a known input: slows the speed by a·dt, never past zero; a
-            // ball slower than the rest speed stops.
-            let v = kf.velocity();
-            let speed = v.length();
-            let dv = if speed > c.rest_speed_m_s {
-                -v / speed * (c.rolling_deceleration * dt).min(speed)
-            } else {
-                -v
-            };
-            kf.predict(dt, c.process_accel_sigma, dv);
+            // In steps of at most a ball radius of travel, so that no wall or post is passed
+            // through unseen.
+            let steps = (kf.velocity().length() * dt / c.radius_m).ceil().clamp(1.0, MAX_SUBSTEPS);
+            let h = dt / steps;
+            for _ in 0..steps as u32 {
+                // Rolling friction as a known input: slows the speed by a·h, never past zero; a
+                // ball slower than the rest speed stops.
+                let v = kf.velocity();
+                let speed = v.length();
+                let dv = if speed > c.rest_speed_m_s {
+                    -v / speed * (c.rolling_deceleration * h).min(speed)
+                } else {
+                    -v
+                };
+                kf.predict(h, c.process_accel_sigma, dv);
+                // The walls are in the process model: a state carried past one bounces (a
+                // corner is two walls).
+                for _ in 0..2 {
+                    let Some(b) = rebound(&c, &self.field, kf.position(), kf.velocity()) else { break };
+                    let along = b.normal.perp_dot(kf.velocity()).abs();
+                    kf.reflect(b.normal, b.at, b.restitution, b.along, c.bounce_sigma * along);
+                }
+            }
             self.t = t_s;
         }
         let Some(z) = z else {
@@ -316,15 +341,101 @@ impl Trajectory {
     }
 }
 
-/// Rolls `s` forward to `t_s`: constant deceleration, reflections off the walls (not in the
-/// goal mouths), stopping inside a goal. The filter's prediction, and the shooting skill's of a
-/// kick.
+/// A bounce: the ball's centre went past a wall, the line `normal · q = at` (the normal a unit
+/// vector into the field; the centre must keep `normal · p >= at`). It comes back with its
+/// normal speed turned round and times `restitution`, its along-wall speed times `along`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rebound {
+    /// The wall's normal, into the field (unit).
+    pub normal: Vec2,
+    /// The wall's line: `normal · q = at`, m.
+    pub at: f32,
+    /// Share of the normal speed kept.
+    pub restitution: f32,
+    /// Share of the along-wall speed kept (friction).
+    pub along: f32,
+}
+
+/// The wall the ball's centre at `p`, moving at `v` (field frame), has gone past, if any, among
+/// the long walls (over the goals too), the end walls beside the goal mouths, the four posts
+/// (points), and each goal's sides and back (so a ball can come back out of a goal, as it does
+/// on the simulator). Of the walls `p` is past, the one its straight way back crosses last
+/// (the most recent crossing) is the one it met. Only a ball moving into a wall bounces.
+pub fn rebound(c: &BallFilterConfig, field: &FieldGeometry, p: Vec2, v: Vec2) -> Option<Rebound> {
+    let r = c.radius_m;
+    let (hl, hw, hg, depth) = (field.half_length(), field.half_width(), field.half_goal(), field.goal_depth);
+    let (sx, sy) = (if p.x >= 0.0 { 1.0 } else { -1.0 }, if p.y >= 0.0 { 1.0 } else { -1.0 });
+    // (time back to the crossing, inward normal, line offset)
+    let mut best: Option<(f32, Vec2, f32)> = None;
+    let mut consider = |t: f32, n: Vec2, at: f32| {
+        if t.is_finite() && t >= 0.0 && best.is_none_or(|b| t < b.0) {
+            best = Some((t, n, at));
+        }
+    };
+    // Straight walls: (normal axis 0 for x, the centre's limit |q| <= lim, and whether the
+    // crossing point lies on the wall).
+    let back =
+        |q: f32, vq: f32, lim: f32| (q.abs() > lim && q * vq > 0.0).then(|| (q.abs() - lim) / vq.abs());
+    if let Some(t) = back(p.y, v.y, hw - r) {
+        consider(t, Vec2::new(0.0, -sy), -(hw - r));
+    }
+    if let Some(t) = back(p.x, v.x, hl - r) {
+        // The end wall beside the mouth (the centre beside it, or at a post).
+        if p.y.abs() > hg - r && (p.y - v.y * t).abs() >= hg {
+            consider(t, Vec2::new(-sx, 0.0), -(hl - r));
+        }
+    }
+    if let Some(t) = back(p.y, v.y, hg - r) {
+        // A goal's side, behind the goal line (the centre too).
+        let x = (p.x - v.x * t).abs();
+        if p.x.abs() > hl - r && x >= hl && x <= hl + depth {
+            consider(t, Vec2::new(0.0, -sy), -(hg - r));
+        }
+    }
+    if let Some(t) = back(p.x, v.x, hl + depth - r) {
+        // A goal's back.
+        if (p.y - v.y * t).abs() < hg {
+            consider(t, Vec2::new(-sx, 0.0), -(hl + depth - r));
+        }
+    }
+    // The nearest post, a point: the ball's centre within its radius, moving towards it.
+    let post = Vec2::new(sx * hl, sy * hg);
+    let m = p - post;
+    if m.length_squared() < r * r && m.dot(v) < 0.0 {
+        let (mv, vv) = (m.dot(v), v.length_squared());
+        let t = (mv + (mv * mv + vv * (r * r - m.length_squared())).sqrt()) / vv;
+        let n = (m - v * t).normalize_or(-v.normalize_or(Vec2::X));
+        consider(t, n, n.dot(post) + r);
+    }
+    let (_, normal, at) = best?;
+    let along = along_factor(c, normal.dot(v).abs(), normal.perp_dot(v).abs());
+    Some(Rebound { normal, at, restitution: c.wall_restitution, along })
+}
+
+/// The share of its along-wall speed `vt` a ball meeting a wall at normal speed `vn` keeps
+/// (m/s both): friction takes [`BallFilterConfig::wall_friction`] × `vn`, at most a third.
+pub fn along_factor(c: &BallFilterConfig, vn: f32, vt: f32) -> f32 {
+    1.0 - if vt > 1e-6 { (c.wall_friction * vn / vt).min(1.0 / 3.0) } else { 0.0 }
+}
+
+impl Rebound {
+    /// The state after the bounce: the way gone past the wall comes back at the restitution's
+    /// share.
+    pub fn apply(&self, p: Vec2, v: Vec2) -> (Vec2, Vec2) {
+        let n = self.normal;
+        let (depth, vn) = (self.at - n.dot(p), n.dot(v));
+        let p = p + n * depth * (1.0 + self.restitution);
+        let v = -n * (vn * self.restitution) + (v - n * vn) * self.along;
+        (p, v)
+    }
+}
+
+/// Rolls `s` forward to `t_s`: constant deceleration and the walls' bounces ([`rebound`]). The
+/// filter's prediction, and the shooting skill's of a kick.
 pub fn roll(c: &BallFilterConfig, field: &FieldGeometry, s: BallState, t_s: f64) -> BallState {
     const STEP: f32 = 0.005;
     let mut remaining = (t_s - s.t).max(0.0) as f32;
     let (mut p, mut v) = (s.position, s.velocity);
-    let (half_length, half_width) = (field.half_length(), field.half_width());
-    let (xmax, ymax) = (half_length - c.radius_m, half_width - c.radius_m);
     while remaining > 0.0 {
         let speed = v.length();
         // At rest, or not a number (which no comparison passes): stopped either way.
@@ -338,28 +449,10 @@ pub fn roll(c: &BallFilterConfig, field: &FieldGeometry, s: BallState, t_s: f64)
         let avg = (speed + new_speed) / 2.0;
         p += v / speed * avg * dt;
         v = v / speed * new_speed;
-        if p.y.abs() > ymax && p.x.abs() <= half_length {
-            p.y = ymax.copysign(p.y) * 2.0 - p.y;
-            v.y = -v.y * c.wall_restitution;
-        }
-        let half_goal = field.half_goal() - c.radius_m;
-        if p.x.abs() > half_length && p.y.abs() > half_goal {
-            // Inside a goal, its side walls turn the ball back into it.
-            p.y = half_goal.copysign(p.y) * 2.0 - p.y;
-            v.y = -v.y * c.wall_restitution;
-        }
-        if p.x.abs() > xmax {
-            if p.y.abs() < half_goal || p.x.abs() > half_length {
-                // Into the goal: it stops at the back of the net.
-                let back = half_length + field.goal_depth - c.radius_m;
-                if p.x.abs() >= back {
-                    p.x = back.copysign(p.x);
-                    v = Vec2::ZERO;
-                }
-            } else {
-                p.x = xmax.copysign(p.x) * 2.0 - p.x;
-                v.x = -v.x * c.wall_restitution;
-            }
+        // A corner is two walls.
+        for _ in 0..2 {
+            let Some(b) = rebound(c, field, p, v) else { break };
+            (p, v) = b.apply(p, v);
         }
     }
     BallState { position: p, velocity: v, t: t_s }
@@ -408,19 +501,37 @@ mod tests {
     }
 
     #[test]
-    fn prediction_bounces_off_a_long_wall_and_stops_in_the_goal() {
+    fn prediction_bounces_off_the_walls_posts_and_goals_as_the_simulator_does() {
         let c = BallFilterConfig::default();
         let w = FieldGeometry::ROBOCUP99;
         let s = BallState { position: Vec2::new(0.0, 0.6), velocity: Vec2::new(0.0, 1.0), t: 0.0 };
         let later = roll(&c, &w, s, 0.5);
         assert!(later.velocity.y < 0.0 && later.position.y < w.half_width(), "{later:?}");
+        // Off a long wall at 45°: the normal speed at 0.6, the along-wall speed less 0.15 of
+        // the normal (the simulator's 0.6 and about 0.85 of it).
+        let s = BallState { position: Vec2::new(0.0, 0.6), velocity: Vec2::new(1.0, 1.0), t: 0.0 };
+        let later = roll(&c, &w, s, 0.3);
+        let (vn, vt) = (-later.velocity.y, later.velocity.x);
+        assert!((vn / vt - 0.6 / 0.85).abs() < 0.03, "{later:?}");
+        // Into the goal: off its back and out again, slower.
         let s = BallState { position: Vec2::new(1.0, 0.0), velocity: Vec2::new(2.0, 0.0), t: 0.0 };
+        let inside = roll(&c, &w, s, 0.3);
+        assert!(w.goal_side(inside.position.x, inside.position.y).is_some(), "{inside:?}");
         let later = roll(&c, &w, s, 2.0);
-        assert!(later.position.x > w.half_length() && later.velocity == Vec2::ZERO, "{later:?}");
+        assert!(later.position.x < w.half_length() && later.velocity.x < 0.0, "{later:?}");
         // Into the goal at an angle: its side wall keeps it in.
         let s = BallState { position: Vec2::new(1.30, 0.20), velocity: Vec2::new(2.0, 0.6), t: 0.0 };
-        let later = roll(&c, &w, s, 2.0);
+        let later = roll(&c, &w, s, 0.2);
         assert!(later.position.x > w.half_length() && later.position.y.abs() < w.half_goal(), "{later:?}");
+        assert!(later.velocity.y < 0.0, "{later:?}");
+        // Beside the mouth, the end wall turns it back; at the post, the post does.
+        let s = BallState { position: Vec2::new(1.0, 0.4), velocity: Vec2::new(2.0, 0.0), t: 0.0 };
+        let later = roll(&c, &w, s, 0.4);
+        assert!(later.velocity.x < 0.0 && later.position.x < w.half_length(), "{later:?}");
+        let post = Vec2::new(w.half_length(), w.half_goal());
+        let s = BallState { position: Vec2::new(1.0, post.y + 0.01), velocity: Vec2::new(2.0, 0.0), t: 0.0 };
+        let later = roll(&c, &w, s, 0.4);
+        assert!(later.velocity.x < 0.0 && later.velocity.y > 0.0, "off the post, outwards: {later:?}");
         // A ball that stops on its own: 1 m/s at 0.4 m/s² rolls 1.25 m.
         let s = BallState { position: Vec2::new(-0.6, 0.0), velocity: Vec2::new(1.0, 0.0), t: 0.0 };
         let later = roll(&c, &w, s, 5.0);
@@ -460,6 +571,33 @@ mod tests {
             }
         }
         assert_eq!(bad, 0, "{bad} of 10000 runs gave a non-finite ball (or had to drop one)");
+    }
+
+    #[test]
+    fn the_filter_follows_a_ball_through_its_bounces() {
+        let c = BallFilterConfig::default();
+        let field = FieldGeometry::ROBOCUP99;
+        // Off the end wall beside the goal, the long wall, a post, into a goal's side: each at
+        // 3 m/s, measured at 60 Hz (the truth is the prediction's own model here).
+        for (from, v) in [
+            (Vec2::new(0.9, 0.45), Vec2::new(3.0, 0.4)),
+            (Vec2::new(0.0, 0.3), Vec2::new(1.5, 2.6)),
+            (Vec2::new(0.9, 0.27), Vec2::new(3.0, 0.0)),
+            (Vec2::new(1.0, 0.0), Vec2::new(2.5, 1.6)),
+        ] {
+            let start = BallState { position: from, velocity: v, t: 0.0 };
+            let mut f = BallFilter::new(c, field);
+            for i in 0..60 {
+                let t = f64::from(i) / 60.0;
+                f.update(t, Some(roll(&c, &field, start, t).position));
+                let e = f.estimate().expect("estimate");
+                if i > 5 {
+                    let err = (e.position - roll(&c, &field, start, t).position).length();
+                    assert!(err < 0.01, "from {from} at {v}: {err} m off at {t} s");
+                }
+            }
+            assert_eq!(f.rejected(), 0, "from {from} at {v}: a bounce taken for an outlier");
+        }
     }
 
     #[test]

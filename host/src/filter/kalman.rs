@@ -52,6 +52,30 @@ impl ConstantVelocity {
         self.p = f * self.p * f.transpose() + qm;
     }
 
+    /// A bounce off the wall `normal · q = at` (`normal` a unit vector into the field, m): the
+    /// position gone past it comes back at `restitution`'s share, the normal velocity turns
+    /// round times `restitution` and the along-wall one is scaled by `along`; the covariance
+    /// goes through the same linear map, and the along-wall velocity gains variance
+    /// `along_sigma²` (m²/s²).
+    pub fn reflect(&mut self, normal: Vec2, at: f32, restitution: f32, along: f32, along_sigma: f32) {
+        let n = Vector2::new(normal.x, normal.y);
+        let nn = n * n.transpose();
+        let jp = Matrix2::identity() - nn * (1.0 + restitution);
+        let jv = -nn * restitution + (Matrix2::identity() - nn) * along;
+        let mut j = Matrix4::zeros();
+        j.fixed_view_mut::<2, 2>(0, 0).copy_from(&jp);
+        j.fixed_view_mut::<2, 2>(2, 2).copy_from(&jv);
+        let offset = n * (at * (1.0 + restitution));
+        self.x = j * self.x;
+        self.x[0] += offset[0];
+        self.x[1] += offset[1];
+        self.p = j * self.p * j.transpose();
+        let t = Vector2::new(-normal.y, normal.x);
+        let q = t * t.transpose() * (along_sigma * along_sigma);
+        let mut pv = self.p.fixed_view_mut::<2, 2>(2, 2);
+        pv += q;
+    }
+
     /// Squared Mahalanobis distance of a position measurement `z` (standard deviation `sigma`).
     pub fn distance2(&self, z: Vec2, sigma: f32) -> f32 {
         let (y, s_inv) = self.innovation(z, sigma);

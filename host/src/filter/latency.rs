@@ -12,7 +12,9 @@ use crate::geom::{RobotModel, Vec2, wrap};
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LatencyConfig {
-    /// From exposure to the frame reaching the brain, s.
+    /// From exposure to the frame reaching the brain, s: assumed only when the loop cannot say
+    /// when the frame arrived (a recorded run, a test); a live loop gives the arrival time
+    /// and the latency is measured per frame.
     pub vision_latency_s: f64,
     /// From the brain's send to the robot acting on the command, s: on the simulator the
     /// radio's 10 ms, the firmware's 1 kHz control tick, and the 4.2 ms physics step at which

@@ -5,9 +5,10 @@
 //! the referee, when there are any, play their part; the referee's state reaches the brain as
 //! its [`GameState`].
 //!
-//! Sim-only helpers live beside it: seeded motion [`trials`], the run [`summary`], the default
-//! match ([`demo`]).
+//! Sim-only helpers live beside it: seeded motion [`trials`] and [`ball_trials`], the run
+//! [`summary`], the default match ([`demo`]).
 
+pub mod ball_trials;
 pub mod demo;
 pub mod summary;
 pub mod tournament;
@@ -328,11 +329,13 @@ impl SimLoop {
     /// frame each; then the referee.
     pub fn step(&mut self) {
         let detections = self.sim.step();
+        // A frame reaches the brains now, on the simulator's clock (its capture time's).
+        let now = Some(self.sim.time());
         if let Some(ours) = self.our_frame(detections) {
             let game = self.game_state();
             let mut radio = SimRadio { sim: &mut self.sim, team: self.team, packer: &mut self.packer };
             // The simulator's radio cannot fail.
-            if let Ok((out, report)) = runtime::cycle(&mut self.brain, &ours, &game, &mut radio) {
+            if let Ok((out, report)) = runtime::cycle(&mut self.brain, &ours, now, &game, &mut radio) {
                 self.events.extend(out.notes.iter().copied().map(Event::Brain));
                 self.rejected_commands += report.rejected.len() as u64;
             }
@@ -361,7 +364,7 @@ impl SimLoop {
                     let team = brain.config().team;
                     let mut radio = SimRadio { sim: &mut self.sim, team, packer };
                     // The simulator's radio cannot fail.
-                    let _ = runtime::cycle(brain, &frame, &game, &mut radio);
+                    let _ = runtime::cycle(brain, &frame, now, &game, &mut radio);
                 }
                 None => {}
             }

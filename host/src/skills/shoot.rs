@@ -297,21 +297,28 @@ fn steer(
 pub const BANK_WITHIN_M: f32 = 0.15;
 
 /// The direction that sends a ball at `ball` off the near long wall to `target`, with the
-/// wall's restitution e (the ball filter's): the ball's centre meets the line y = ±(half width −
-/// radius) at x_w, where the slope after the bounce, e times the one before turned round, leads
-/// to the target. `None` when the target is not ahead of the ball along x.
+/// wall's restitution e and friction (the ball filter's): the ball's centre meets the line
+/// y = ±(half width − radius) at x_w, where the slope after the bounce, e / a times the one
+/// before turned round (a the share of the along-wall speed kept, which depends on the slope:
+/// a few rounds settle it), leads to the target. `None` when the target is not ahead of the
+/// ball along x.
 pub fn bank_shot(cx: &Context, ball: Vec2, target: Vec2) -> Option<Vec2> {
     let side = if ball.y >= 0.0 { 1.0 } else { -1.0 };
     // In the frame where the near wall is at +y.
     let (yb, yt) = (ball.y * side, target.y * side);
     let wall = cx.half_extent.y - cx.ball.radius_m;
-    let e = cx.ball.wall_restitution.max(0.05);
     if target.x <= ball.x + 0.05 || yb >= wall || yt >= wall || wall - yb > BANK_WITHIN_M {
         return None;
     }
-    // Before: slope (wall - yb) / (xw - xb); after: (yt - wall) / (xt - xw) = -e · before.
+    // Before: slope (wall - yb) / (xw - xb); after: (yt - wall) / (xt - xw) = -(e / a) · before.
     let (a, b) = (wall - yb, wall - yt);
-    let xw = (b * ball.x + e * a * target.x) / (b + e * a);
+    let mut along = 1.0;
+    let mut xw = ball.x;
+    for _ in 0..4 {
+        let e = (cx.ball.wall_restitution / along).max(0.05);
+        xw = (b * ball.x + e * a * target.x) / (b + e * a);
+        along = crate::filter::ball::along_factor(cx.ball, a, (xw - ball.x).max(1e-6));
+    }
     (xw > ball.x).then(|| Vec2::new(xw - ball.x, a * side).normalize())
 }
 

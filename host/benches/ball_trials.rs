@@ -1,0 +1,94 @@
+//! The ball filter over the whole field (issue 11; a bench binary, the figures go in
+//! host/README.md): 300 runs from anywhere at 0.5–4 m/s (`simulation::ball_trials::draw`) and
+//! 200 runs at a wall with a burst of 10 missed frames about the bounce (`draw_burst`), on the
+//! simulator's default camera. Frames count from 0.1 s after the ball was first in one
+//! (`ball_trials::ACQUIRE_S`).
+//!
+//! `cargo bench -p host --bench ball_trials` (`TRIALS_SCALE=0.2` for a fifth of the runs;
+//! `SEED_OFFSET=100000` for seeds of one's own, to tune on). Run k has seed `SEED_OFFSET + k`,
+//! burst run k `SEED_OFFSET + 50000 + k`.
+
+use host::{
+    simulation::ball_trials::{self, FrameSample},
+    world::WorldConfig,
+};
+use sim::SimConfig;
+
+fn quantile(v: &mut [f32], q: f64) -> f32 {
+    if v.is_empty() {
+        return f32::NAN;
+    }
+    v.sort_by(f32::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+fn mm(v: &mut [f32]) -> String {
+    format!(
+        "median {:.1} mm, p90 {:.1} mm, max {:.1} mm (n = {})",
+        quantile(v, 0.5) * 1e3,
+        quantile(v, 0.9) * 1e3,
+        quantile(v, 1.0) * 1e3,
+        v.len()
+    )
+}
+
+fn main() {
+    let quick = !std::env::args().any(|a| a == "--bench");
+    let scale: f64 = std::env::var("TRIALS_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(if quick {
+        0.02
+    } else {
+        1.0
+    });
+    let offset: u64 = std::env::var("SEED_OFFSET").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let n = |k: u64| ((k as f64 * scale).ceil() as u64).max(1);
+    let config = SimConfig::default();
+    let world = WorldConfig::default();
+
+    let runs: Vec<Vec<FrameSample>> = (0..n(300))
+        .map(|k| ball_trials::play(&config, world, &ball_trials::draw(&config.field, offset + k)))
+        .collect();
+    let frames = runs.iter().flatten().filter(|s| s.acquired);
+    let nonfinite = frames.clone().filter(|s| !s.finite).count();
+    let mut now: Vec<f32> = frames.clone().filter_map(|s| s.now_error_m).collect();
+    let mut after: Vec<f32> =
+        frames.clone().filter(|s| s.since_contact_s <= 0.25).filter_map(|s| s.now_error_m).collect();
+    let teleports = frames
+        .clone()
+        .filter(|s| s.since_end_contact_s <= 0.5 && s.now_error_m.is_some_and(|e| e > 0.10))
+        .count();
+    let contacts: usize = runs
+        .iter()
+        .map(|r| r.windows(2).filter(|w| w[1].since_contact_s < w[0].since_contact_s).count())
+        .sum();
+    let aheads = frames.clone().filter_map(|s| s.ahead);
+    let mut free: Vec<f32> = aheads.clone().filter(|a| !a.wall_in_window).map(|a| a.error_m).collect();
+    let mut walls: Vec<f32> = aheads.clone().filter(|a| a.wall_in_window).map(|a| a.error_m).collect();
+    let goal_windows = aheads.clone().filter(|a| a.truth_in_goal || a.predicted_in_goal).count();
+    let goal_wrong = aheads.clone().filter(|a| a.truth_in_goal != a.predicted_in_goal).count();
+    println!(
+        "ball filter over the whole field: {} runs, seeds {offset} up, {contacts} wall contacts",
+        runs.len()
+    );
+    println!("  now:                      {}", mm(&mut now));
+    println!("  now, 0.25 s after a wall: {}", mm(&mut after));
+    println!("  frames > 10 cm off within 0.5 s of an end-wall contact: {teleports}");
+    println!("  non-finite estimates: {nonfinite}");
+    println!("  0.5 s ahead, free rolls:  {}", mm(&mut free));
+    println!("  0.5 s ahead, wall hits:   {}", mm(&mut walls));
+    println!(
+        "  0.5 s ahead, into a goal or predicted so: {goal_windows} windows, {goal_wrong} on the wrong side"
+    );
+
+    let bursts: Vec<Vec<FrameSample>> = (0..n(200))
+        .map(|k| ball_trials::play(&config, world, &ball_trials::draw_burst(&config, offset + 50_000 + k)))
+        .collect();
+    let mut back: Vec<f32> = bursts
+        .iter()
+        .filter_map(|r| {
+            let hidden = r.iter().position(|s| s.hidden)?;
+            r[hidden..].iter().find(|s| !s.hidden && s.ball_in_frame).and_then(|s| s.now_error_m)
+        })
+        .collect();
+    println!("burst of {} missed frames across a bounce: {} runs", ball_trials::BURST_FRAMES, bursts.len());
+    println!("  error at the first frame back: {}", mm(&mut back));
+}

@@ -1,0 +1,240 @@
+//! The ball filter's trials over the whole field (issue 11), on the simulator's camera (its
+//! noise, misses and latency) with no robots on the field, so that every change of the ball's
+//! motion is a wall's.
+//!
+//! The generator ([`draw`]): the ball anywhere its centre can be on the playing area (walls and
+//! corners included), at a speed uniform in 0.5–4 m/s, in a direction uniform over the circle,
+//! for [`RUN_S`]; seed `k` always draws the same run. [`draw_burst`] draws runs towards a wall
+//! (long or end, beside the goal or into it) and hides the ball from the camera for
+//! [`BURST_FRAMES`] frames about the bounce.
+//!
+//! Per camera frame, at the sim time the frame reaches the brain: the world model's ball "now"
+//! against the true ball then, and its trajectory 0.5 s ahead against the truth 0.5 s later,
+//! each labelled with the wall contacts about it (found from the true ball: a change of
+//! velocity no rolling friction makes).
+
+use proto::msg::{DetectionFrame, TeamColor};
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+use sim::{Setup, Sim, SimConfig};
+
+use crate::{
+    geom::{FieldGeometry, RobotModel, Vec2},
+    world::{WorldConfig, WorldModel},
+};
+
+/// How long each run rolls before its last prediction is made, s.
+pub const RUN_S: f64 = 3.0;
+/// The prediction horizon measured, s.
+pub const AHEAD_S: f64 = 0.5;
+/// Frames without the ball in a burst run.
+pub const BURST_FRAMES: u32 = 10;
+/// The filter acquires the ball over its first frames (the first has no speed yet): the
+/// figures count frames from this long after the ball was first in a frame, s.
+pub const ACQUIRE_S: f64 = 0.1;
+/// A change of the true ball's velocity in one physics step above this is a contact, m/s
+/// (rolling friction takes 0.4 m/s² × 1/240 s ≈ 1.7 mm/s a step).
+const CONTACT_DV_M_S: f32 = 0.02;
+
+/// One run: where the ball starts, how fast, and which frames hide it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BallRun {
+    /// The simulator's seed (camera noise and misses).
+    pub seed: u64,
+    /// Start, m (field frame).
+    pub start: Vec2,
+    /// Start velocity, m/s.
+    pub velocity: Vec2,
+    /// Frames captured in `[from, to)` s carry no ball.
+    pub hidden: Option<(f64, f64)>,
+}
+
+/// The run of seed `seed`: anywhere, any direction, 0.5–4 m/s.
+pub fn draw(field: &FieldGeometry, seed: u64) -> BallRun {
+    let mut rng = Pcg64::seed_from_u64(seed ^ 0xba11_f117);
+    let r = crate::geom::BallModel::GOLF.radius_m;
+    let (xmax, ymax) = (field.half_length() - r, field.half_width() - r);
+    let start = Vec2::new(rng.random_range(-xmax..xmax), rng.random_range(-ymax..ymax));
+    let speed = rng.random_range(0.5..4.0f32);
+    let dir = rng.random_range(-core::f32::consts::PI..core::f32::consts::PI);
+    BallRun { seed, start, velocity: Vec2::new(dir.cos(), dir.sin()) * speed, hidden: None }
+}
+
+/// A run of seed `seed` at a wall, with the ball hidden for [`BURST_FRAMES`] frames about its
+/// first contact: half the runs at an end wall (beside the goal or into its mouth), half at a
+/// long wall, from 0.3–0.8 m away at 1–4 m/s, 20–90° to the wall.
+pub fn draw_burst(config: &SimConfig, seed: u64) -> BallRun {
+    let field = &config.field;
+    let mut rng = Pcg64::seed_from_u64(seed ^ 0x000b_0b57);
+    let r = crate::geom::BallModel::GOLF.radius_m;
+    let d = rng.random_range(0.3..0.8f32);
+    let speed = rng.random_range(1.0..4.0f32);
+    let angle = rng.random_range(20f32..90.0).to_radians();
+    let along = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+    let side = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+    let (start, velocity) = if seed.is_multiple_of(2) {
+        // At an end wall: aimed at a point on it, in the mouth or beside it.
+        let y = rng.random_range(-field.half_width() + 0.1..field.half_width() - 0.1);
+        let aim = Vec2::new(side * (field.half_length() - r), y);
+        let dir = Vec2::new(side * angle.sin(), along * angle.cos());
+        (aim - dir * d, dir * speed)
+    } else {
+        let x = rng.random_range(-field.half_length() + 0.2..field.half_length() - 0.2);
+        let aim = Vec2::new(x, side * (field.half_width() - r));
+        let dir = Vec2::new(along * angle.cos(), side * angle.sin());
+        (aim - dir * d, dir * speed)
+    };
+    let (xmax, ymax) = (field.half_length() - r, field.half_width() - r);
+    let start = Vec2::new(start.x.clamp(-xmax, xmax), start.y.clamp(-ymax, ymax));
+    let mut run = BallRun { seed, start, velocity, hidden: None };
+    // The simulator is deterministic: a dry run finds the first contact's time.
+    let contact = first_contact(config, &run).unwrap_or(0.5);
+    let frame_s = 1.0 / config.camera.frame_rate_hz;
+    let half = f64::from(BURST_FRAMES) / 2.0 * frame_s;
+    run.hidden = Some((contact - half, contact + half));
+    run
+}
+
+fn setup(run: &BallRun) -> Setup {
+    Setup {
+        ball_xy: (run.start.x, run.start.y),
+        ball_velocity: (run.velocity.x, run.velocity.y),
+        robots: vec![],
+    }
+}
+
+fn first_contact(config: &SimConfig, run: &BallRun) -> Option<f64> {
+    let mut sim = Sim::new(SimConfig { seed: run.seed, ..*config }, &setup(run));
+    let mut v = run.velocity;
+    while sim.time() < RUN_S {
+        sim.step();
+        let b = sim.ball();
+        let now = Vec2::new(b.vx, b.vy);
+        if (now - v).length() > CONTACT_DV_M_S {
+            return Some(sim.time());
+        }
+        v = now;
+    }
+    None
+}
+
+/// One camera frame's errors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameSample {
+    /// Sim time the frame reached the brain, s.
+    pub t: f64,
+    /// Whether the frame carried the ball.
+    pub ball_in_frame: bool,
+    /// Whether the run's hidden window took the ball out of it.
+    pub hidden: bool,
+    /// Whether the ball was first in a frame at least [`ACQUIRE_S`] before.
+    pub acquired: bool,
+    /// The brain's ball now against the truth, m (`None` when it does not see the ball).
+    pub now_error_m: Option<f32>,
+    /// Whether the estimate (when there is one) is finite.
+    pub finite: bool,
+    /// Time since the last wall contact, s (infinite before the first).
+    pub since_contact_s: f64,
+    /// Time since the last contact with an end wall or a goal's back, s.
+    pub since_end_contact_s: f64,
+    /// The prediction [`AHEAD_S`] ahead, judged when its time came.
+    pub ahead: Option<Ahead>,
+}
+
+/// A prediction [`AHEAD_S`] ahead against what the ball did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ahead {
+    /// Its error at the horizon, m.
+    pub error_m: f32,
+    /// Whether the ball touched a wall within the window.
+    pub wall_in_window: bool,
+    /// Whether the true ball entered a goal within the window.
+    pub truth_in_goal: bool,
+    /// Whether the predicted trajectory enters a goal within the window.
+    pub predicted_in_goal: bool,
+}
+
+/// Plays `run` with the world model configured as `world`; one sample per camera frame.
+pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameSample> {
+    let field = config.field;
+    let mut sim = Sim::new(SimConfig { seed: run.seed, ..*config }, &setup(run));
+    let mut model = WorldModel::new(world, RobotModel::default(), field);
+    let mut samples: Vec<FrameSample> = Vec::new();
+    // (sample index, due time, predicted position, predicted into a goal, made at)
+    let mut pending: Vec<(usize, f64, Vec2, bool, f64)> = Vec::new();
+    let mut contacts: Vec<(f64, bool)> = Vec::new();
+    let mut in_goal: Vec<f64> = Vec::new();
+    let mut v_prev = run.velocity;
+    let mut first_seen: Option<f64> = None;
+    while sim.time() < RUN_S + AHEAD_S {
+        let frame = sim.step();
+        let t = sim.time();
+        let b = sim.ball();
+        let (p, v) = (Vec2::new(b.x, b.y), Vec2::new(b.vx, b.vy));
+        if (v - v_prev).length() > CONTACT_DV_M_S {
+            // The x component turned: an end wall or a goal's back; else a long wall or a goal's side.
+            let end = v.x * v_prev.x < 0.0 || (v.x.abs() < 0.5 * v_prev.x.abs() && v.y * v_prev.y > 0.0);
+            contacts.push((t, end));
+        }
+        v_prev = v;
+        if field.goal_side(p.x, p.y).is_some() {
+            in_goal.push(t);
+        }
+        pending.retain(|&(i, due, predicted, predicted_in_goal, made)| {
+            if due > t + 1e-9 {
+                return true;
+            }
+            samples[i].ahead = Some(Ahead {
+                error_m: (predicted - p).length(),
+                wall_in_window: contacts.iter().any(|&(c, _)| c > made && c <= due),
+                truth_in_goal: in_goal.iter().any(|&g| g > made && g <= due),
+                predicted_in_goal,
+            });
+            false
+        });
+        let Some(mut frame) = frame else { continue };
+        if t >= RUN_S {
+            continue;
+        }
+        let hidden = run.hidden.is_some_and(|(a, b)| (a..b).contains(&frame.t_capture_s));
+        if hidden {
+            frame.ball_seen = 0;
+        }
+        let ball_in_frame = frame.ball().is_some();
+        if ball_in_frame && first_seen.is_none() {
+            first_seen = Some(t);
+        }
+        update(&mut model, &frame, t);
+        let est = model.ball;
+        let last = |end_only: bool| {
+            contacts.iter().rev().find(|c| !end_only || c.1).map_or(f64::INFINITY, |c| t - c.0)
+        };
+        let i = samples.len();
+        samples.push(FrameSample {
+            t,
+            ball_in_frame,
+            hidden,
+            acquired: first_seen.is_some_and(|f| t - f >= ACQUIRE_S),
+            now_error_m: est.map(|e| (e - p).length()),
+            finite: est.is_none_or(|e| e.is_finite()) && model.ball_velocity.is_finite(),
+            since_contact_s: last(false),
+            since_end_contact_s: last(true),
+            ahead: None,
+        });
+        if est.is_none() {
+            continue;
+        }
+        let filter = model.ball_filter().expect("a model that sees the ball has a filter");
+        if let Some(tr) = filter.trajectory(t, AHEAD_S, 0.01) {
+            let into = tr.samples().iter().any(|s| field.goal_side(s.position.x, s.position.y).is_some());
+            pending.push((i, t + AHEAD_S, tr.at(AHEAD_S).position, into, t));
+        }
+    }
+    samples
+}
+
+/// The world model's update as the brain makes it (we are yellow and attack +x, so the
+/// brain's frame is the field's).
+fn update(model: &mut WorldModel, frame: &DetectionFrame, received_s: f64) {
+    model.update(frame, TeamColor::Yellow, 1.0, Some(received_s));
+}
