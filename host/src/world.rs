@@ -173,6 +173,8 @@ impl WorldModel {
         f.predict(t_s).map(|b| BallState {
             position: self.frame.point(b.position),
             velocity: self.frame.point(b.velocity),
+            // A half turn keeps the sense of rotation.
+            spin: b.spin,
             t: b.t,
         })
     }

@@ -3,26 +3,33 @@
 
 pub use proto::geom::{FIELD_PRESETS as PRESETS, FieldGeometry};
 
-/// The wall segments of `field` as axis-aligned boxes `(centre_x, centre_y, half_x, half_y)`, m:
-/// the long walls, the end walls beside the goal mouths, and each goal's back and sides.
-pub fn wall_boxes(field: &FieldGeometry) -> Vec<(f32, f32, f32, f32)> {
+/// The walls of `field` as convex polygons (corner lists, m): the long walls, each goal's back,
+/// and at each post one piece that is both the end wall beside the mouth and the goal's side.
+///
+/// A post is one piece because two boxes there would put a corner of one on a face of the
+/// other: a ball running along the wall or the goal's side to the post would strike that
+/// corner (a "ghost" contact, thrown off diagonally) where a real wall is smooth.
+pub fn wall_polygons(field: &FieldGeometry) -> Vec<Vec<(f32, f32)>> {
     let (hl, hw, t) = (field.half_length(), field.half_width(), field.wall_thickness);
-    let hg = field.half_goal();
-    let d = field.goal_depth;
+    let (hg, d) = (field.half_goal(), field.goal_depth);
+    let rect = |x0: f32, y0: f32, x1: f32, y1: f32| vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)];
     let mut walls = vec![
         // Long walls, running past the goal lines over the goals.
-        (0.0, hw + t / 2.0, hl + d + t, t / 2.0),
-        (0.0, -(hw + t / 2.0), hl + d + t, t / 2.0),
+        rect(-(hl + d + t), hw, hl + d + t, hw + t),
+        rect(-(hl + d + t), -(hw + t), hl + d + t, -hw),
     ];
-    let side = (hw - hg) / 2.0;
-    for s in [-1.0f32, 1.0] {
-        // End walls beside the goal mouth.
-        walls.push((s * (hl + t / 2.0), hg + side, t / 2.0, side));
-        walls.push((s * (hl + t / 2.0), -(hg + side), t / 2.0, side));
-        // The goal's back and sides.
-        walls.push((s * (hl + d + t / 2.0), 0.0, t / 2.0, hg + t));
-        walls.push((s * (hl + d / 2.0), hg + t / 2.0, d / 2.0, t / 2.0));
-        walls.push((s * (hl + d / 2.0), -(hg + t / 2.0), d / 2.0, t / 2.0));
+    for sx in [-1.0f32, 1.0] {
+        // The goal's back.
+        walls.push(rect(sx * (hl + d), -(hg + t), sx * (hl + d + t), hg + t));
+        for sy in [-1.0f32, 1.0] {
+            // The post, the end wall face up to the long wall, the goal's side back to its back.
+            walls.push(
+                [(hl, hg), (hl + d, hg), (hl + d, hg + t), (hl + t, hw), (hl, hw)]
+                    .iter()
+                    .map(|&(x, y)| (sx * x, sy * y))
+                    .collect(),
+            );
+        }
     }
     walls
 }

@@ -262,11 +262,12 @@ impl Sim {
         // contact made on its way in. A collider with active hooks is never recycled, so the
         // ball has one (a hook that does nothing): every pair with the ball is worked out afresh
         // each step, the others (robots, walls) keep the saving.
-        for (x, y, hx, hy) in crate::field::wall_boxes(&config.field) {
-            world.insert_collider(
-                ColliderBuilder::cuboid(hx, hy).translation(Vector::new(x, y)).friction(0.2).restitution(0.6),
-                None,
-            );
+        for wall in crate::field::wall_polygons(&config.field) {
+            let corners: Vec<Vector> = wall.iter().map(|&(x, y)| Vector::new(x, y)).collect();
+            // A validated field's pieces have area; a hull of them always exists.
+            if let Some(collider) = ColliderBuilder::convex_hull(&corners) {
+                world.insert_collider(collider.friction(0.2).restitution(0.6), None);
+            }
         }
         let b = &config.ball;
         let (ball, ball_collider) = world.insert(

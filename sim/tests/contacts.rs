@@ -132,3 +132,38 @@ fn robots_that_collide_are_reported_with_the_impulse() {
     assert!(*t > 0.2 && *t < 1.2, "{t}");
     assert!(*impulse_n_s > 0.0, "{impulse_n_s}");
 }
+
+#[test]
+fn the_end_wall_is_smooth_up_to_the_post() {
+    // Balls along the end wall towards the post, beside the mouth, at 20–70° to the wall: each
+    // bounces off the face as off any wall (the normal speed turned at the restitution, the
+    // speed along the wall kept within friction's share), never thrown off a corner that the
+    // wall's pieces might leave on the face.
+    let c = config();
+    let (hl, hg, r) = (c.field.half_length(), c.field.half_goal(), c.ball.radius);
+    for (k, angle) in [20f32, 35.0, 50.0, 70.0].into_iter().enumerate() {
+        for side in [-1.0f32, 1.0] {
+            let a = angle.to_radians();
+            let (speed, aim_y) = (3.0, hg + 0.025 + 0.01 * k as f32);
+            let v = (side * speed * a.sin(), -speed * a.cos());
+            let from = (side * (hl - r) - v.0 * 0.1, aim_y - v.1 * 0.1);
+            let setup = Setup { ball_xy: from, ball_velocity: v, robots: vec![] };
+            let mut sim = Sim::new(c, &setup);
+            let before = sim.ball();
+            let mut after = None;
+            for _ in 0..60 {
+                sim.step();
+                let b = sim.ball();
+                if b.vx * side < 0.0 {
+                    after = Some(b);
+                    break;
+                }
+            }
+            let b = after.unwrap_or_else(|| panic!("{angle}° {side}: no bounce"));
+            let e = -b.vx / before.vx;
+            assert!((e - 0.6).abs() < 0.05, "{angle}° {side}: normal speed kept {e}: {b:?}");
+            let along = b.vy / before.vy;
+            assert!((0.6..=1.0).contains(&along), "{angle}° {side}: along-wall speed kept {along}: {b:?}");
+        }
+    }
+}

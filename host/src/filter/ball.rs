@@ -35,12 +35,13 @@ pub struct BallFilterConfig {
     /// Restitution of the walls (the goals' included): the share of the normal speed a
     /// bounce keeps (dimensionless; the simulator's walls and ball both have 0.6).
     pub wall_restitution: f32,
-    /// Friction of a bounce: the along-wall speed loses this times the normal speed, at most
-    /// a third of itself (a rolling disc's limit; dimensionless, fitted to the simulator:
-    /// 0.15, its ball's and walls' friction averaged).
+    /// Friction of a bounce: the along-wall speed of the ball's contact point loses this
+    /// times the normal speed, at most all of it (where the ball rolls on the wall: a disc
+    /// then keeps two thirds of its along-wall speed and takes the rest as spin);
+    /// dimensionless, fitted to the simulator: 0.15, its ball's and walls' friction averaged.
     pub wall_friction: f32,
-    /// Standard deviation of the along-wall speed after a bounce, as a share of it (the
-    /// ball's spin, which the filter does not track; dimensionless).
+    /// Standard deviation of the along-wall speed after a bounce, as a share of it (the spin
+    /// the ball brings is estimated only from the bounces the filter saw; dimensionless).
     pub bounce_sigma: f32,
     /// Ball radius, m.
     pub radius_m: f32,
@@ -75,6 +76,9 @@ pub struct BallState {
     pub position: Vec2,
     /// Velocity, m/s.
     pub velocity: Vec2,
+    /// Spin about the vertical, counter-clockwise, rad/s (the walls' friction gives it; it
+    /// changes the next bounce).
+    pub spin: f32,
     /// Time, s.
     pub t: f64,
 }
@@ -85,6 +89,8 @@ pub struct BallFilter {
     config: BallFilterConfig,
     field: FieldGeometry,
     kf: Option<ConstantVelocity>,
+    /// The spin the bounces gave the estimate, rad/s.
+    spin: f32,
     t: f64,
     last_seen_s: f64,
     outliers: u32,
@@ -108,6 +114,7 @@ impl BallFilter {
             config,
             field,
             kf: None,
+            spin: 0.0,
             t: 0.0,
             last_seen_s: f64::NEG_INFINITY,
             outliers: 0,
@@ -148,7 +155,12 @@ impl BallFilter {
 
     /// The estimate at the filter's time (the last frame's capture time).
     pub fn estimate(&self) -> Option<BallState> {
-        self.kf.map(|kf| BallState { position: kf.position(), velocity: kf.velocity(), t: self.t })
+        self.kf.map(|kf| BallState {
+            position: kf.position(),
+            velocity: kf.velocity(),
+            spin: self.spin,
+            t: self.t,
+        })
     }
 
     /// Position standard deviation of the estimate, m (the larger axis).
@@ -191,9 +203,12 @@ impl BallFilter {
                 // The walls are in the process model: a state carried past one bounces (a
                 // corner is two walls).
                 for _ in 0..2 {
-                    let Some(b) = rebound(&c, &self.field, kf.position(), kf.velocity()) else { break };
+                    let Some(b) = rebound(&c, &self.field, kf.position(), kf.velocity(), self.spin) else {
+                        break;
+                    };
                     let along = b.normal.perp_dot(kf.velocity()).abs();
-                    kf.reflect(b.normal, b.at, b.restitution, b.along, c.bounce_sigma * along);
+                    kf.reflect(b.normal, b.at, b.restitution, b.along_dv, c.bounce_sigma * along);
+                    self.spin = b.spin;
                 }
             }
             self.t = t_s;
@@ -248,6 +263,7 @@ impl BallFilter {
     fn restart_moving(&mut self, t_s: f64, z: Vec2, velocity: Vec2) {
         let velocity = if velocity.is_finite() { velocity } else { Vec2::ZERO };
         self.kf = Some(ConstantVelocity::new(z, velocity, self.config.measurement_sigma_m, 2.0));
+        self.spin = 0.0;
         self.t = t_s;
         self.last_seen_s = t_s;
         self.outliers = 0;
@@ -311,6 +327,7 @@ impl Trajectory {
             return *self.samples.last().unwrap_or(&BallState {
                 position: Vec2::ZERO,
                 velocity: Vec2::ZERO,
+                spin: 0.0,
                 t: 0.0,
             });
         };
@@ -318,6 +335,7 @@ impl Trajectory {
         BallState {
             position: a.position.lerp(b.position, w),
             velocity: a.velocity.lerp(b.velocity, w),
+            spin: a.spin,
             t: a.t + dt_s - i as f64 * self.step_s,
         }
     }
@@ -343,7 +361,8 @@ impl Trajectory {
 
 /// A bounce: the ball's centre went past a wall, the line `normal · q = at` (the normal a unit
 /// vector into the field; the centre must keep `normal · p >= at`). It comes back with its
-/// normal speed turned round and times `restitution`, its along-wall speed times `along`.
+/// normal speed turned round and times `restitution`, its speed along the wall's tangent
+/// (`normal.perp()`) changed by `along_dv`, and spin `spin`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rebound {
     /// The wall's normal, into the field (unit).
@@ -352,8 +371,10 @@ pub struct Rebound {
     pub at: f32,
     /// Share of the normal speed kept.
     pub restitution: f32,
-    /// Share of the along-wall speed kept (friction).
-    pub along: f32,
+    /// Change of the speed along the tangent `normal.perp()` (friction), m/s.
+    pub along_dv: f32,
+    /// The spin after, rad/s.
+    pub spin: f32,
 }
 
 /// The wall the ball's centre at `p`, moving at `v` (field frame), has gone past, if any, among
@@ -361,7 +382,12 @@ pub struct Rebound {
 /// (points), and each goal's sides and back (so a ball can come back out of a goal, as it does
 /// on the simulator). Of the walls `p` is past, the one its straight way back crosses last
 /// (the most recent crossing) is the one it met. Only a ball moving into a wall bounces.
-pub fn rebound(c: &BallFilterConfig, field: &FieldGeometry, p: Vec2, v: Vec2) -> Option<Rebound> {
+///
+/// Friction acts on the contact point, whose speed along the wall is the ball's less its spin
+/// `spin` (rad/s, counter-clockwise) times its radius; the impulse that changes the speed by
+/// `j` changes the spin by `2j / r` (a disc: I = m r² / 2), so a ball that comes to roll on the
+/// wall keeps two thirds of its speed along it.
+pub fn rebound(c: &BallFilterConfig, field: &FieldGeometry, p: Vec2, v: Vec2, spin: f32) -> Option<Rebound> {
     let r = c.radius_m;
     let (hl, hw, hg, depth) = (field.half_length(), field.half_width(), field.half_goal(), field.goal_depth);
     let (sx, sy) = (if p.x >= 0.0 { 1.0 } else { -1.0 }, if p.y >= 0.0 { 1.0 } else { -1.0 });
@@ -398,24 +424,37 @@ pub fn rebound(c: &BallFilterConfig, field: &FieldGeometry, p: Vec2, v: Vec2) ->
             consider(t, Vec2::new(-sx, 0.0), -(hl + depth - r));
         }
     }
-    // The nearest post, a point: the ball's centre within its radius, moving towards it.
+    // The nearest post, a point: the ball's centre within its radius, moving towards it, and
+    // at the contact in front of the goal line and within the mouth (elsewhere a face of the
+    // wall is nearer than the corner).
     let post = Vec2::new(sx * hl, sy * hg);
     let m = p - post;
     if m.length_squared() < r * r && m.dot(v) < 0.0 {
         let (mv, vv) = (m.dot(v), v.length_squared());
         let t = (mv + (mv * mv + vv * (r * r - m.length_squared())).sqrt()) / vv;
-        let n = (m - v * t).normalize_or(-v.normalize_or(Vec2::X));
-        consider(t, n, n.dot(post) + r);
+        let contact = m - v * t;
+        if contact.x * sx < 0.0 && contact.y * sy < 0.0 {
+            let n = contact.normalize_or(-v.normalize_or(Vec2::X));
+            consider(t, n, n.dot(post) + r);
+        }
     }
     let (_, normal, at) = best?;
-    let along = along_factor(c, normal.dot(v).abs(), normal.perp_dot(v).abs());
-    Some(Rebound { normal, at, restitution: c.wall_restitution, along })
+    let contact = normal.perp().dot(v) - spin * r;
+    let j = friction_impulse(c, normal.dot(v).abs(), contact) * contact.signum();
+    Some(Rebound { normal, at, restitution: c.wall_restitution, along_dv: -j, spin: spin + 2.0 * j / r })
 }
 
-/// The share of its along-wall speed `vt` a ball meeting a wall at normal speed `vn` keeps
-/// (m/s both): friction takes [`BallFilterConfig::wall_friction`] × `vn`, at most a third.
+/// The change of along-wall speed a bounce's friction makes, m/s: [`BallFilterConfig::
+/// wall_friction`] × the normal speed `vn`, at most a third of the contact point's speed
+/// `contact` (then the ball rolls on the wall), both m/s.
+fn friction_impulse(c: &BallFilterConfig, vn: f32, contact: f32) -> f32 {
+    (c.wall_friction * vn).min(contact.abs() / 3.0)
+}
+
+/// The share of its along-wall speed `vt` a ball without spin meeting a wall at normal speed
+/// `vn` keeps (m/s both; see [`rebound`]).
 pub fn along_factor(c: &BallFilterConfig, vn: f32, vt: f32) -> f32 {
-    1.0 - if vt > 1e-6 { (c.wall_friction * vn / vt).min(1.0 / 3.0) } else { 0.0 }
+    if vt > 1e-6 { 1.0 - friction_impulse(c, vn, vt) / vt } else { 1.0 }
 }
 
 impl Rebound {
@@ -425,7 +464,7 @@ impl Rebound {
         let n = self.normal;
         let (depth, vn) = (self.at - n.dot(p), n.dot(v));
         let p = p + n * depth * (1.0 + self.restitution);
-        let v = -n * (vn * self.restitution) + (v - n * vn) * self.along;
+        let v = -n * (vn * self.restitution) + (v - n * vn) + n.perp() * self.along_dv;
         (p, v)
     }
 }
@@ -435,7 +474,7 @@ impl Rebound {
 pub fn roll(c: &BallFilterConfig, field: &FieldGeometry, s: BallState, t_s: f64) -> BallState {
     const STEP: f32 = 0.005;
     let mut remaining = (t_s - s.t).max(0.0) as f32;
-    let (mut p, mut v) = (s.position, s.velocity);
+    let (mut p, mut v, mut spin) = (s.position, s.velocity, s.spin);
     while remaining > 0.0 {
         let speed = v.length();
         // At rest, or not a number (which no comparison passes): stopped either way.
@@ -451,11 +490,12 @@ pub fn roll(c: &BallFilterConfig, field: &FieldGeometry, s: BallState, t_s: f64)
         v = v / speed * new_speed;
         // A corner is two walls.
         for _ in 0..2 {
-            let Some(b) = rebound(c, field, p, v) else { break };
+            let Some(b) = rebound(c, field, p, v, spin) else { break };
             (p, v) = b.apply(p, v);
+            spin = b.spin;
         }
     }
-    BallState { position: p, velocity: v, t: t_s }
+    BallState { position: p, velocity: v, spin, t: t_s }
 }
 
 #[cfg(test)]
@@ -485,7 +525,7 @@ mod tests {
         let mut f = BallFilter::new(c, FieldGeometry::ROBOCUP99);
         let v0 = Vec2::new(1.0, 0.5);
         let truth = |t: f64| {
-            let s = BallState { position: Vec2::new(-0.5, -0.3), velocity: v0, t: 0.0 };
+            let s = BallState { position: Vec2::new(-0.5, -0.3), velocity: v0, spin: 0.0, t: 0.0 };
             roll(&c, &FieldGeometry::ROBOCUP99, s, t).position
         };
         for i in 0..60 {
@@ -504,36 +544,49 @@ mod tests {
     fn prediction_bounces_off_the_walls_posts_and_goals_as_the_simulator_does() {
         let c = BallFilterConfig::default();
         let w = FieldGeometry::ROBOCUP99;
-        let s = BallState { position: Vec2::new(0.0, 0.6), velocity: Vec2::new(0.0, 1.0), t: 0.0 };
+        let s = BallState { position: Vec2::new(0.0, 0.6), velocity: Vec2::new(0.0, 1.0), spin: 0.0, t: 0.0 };
         let later = roll(&c, &w, s, 0.5);
         assert!(later.velocity.y < 0.0 && later.position.y < w.half_width(), "{later:?}");
         // Off a long wall at 45°: the normal speed at 0.6, the along-wall speed less 0.15 of
         // the normal (the simulator's 0.6 and about 0.85 of it).
-        let s = BallState { position: Vec2::new(0.0, 0.6), velocity: Vec2::new(1.0, 1.0), t: 0.0 };
+        let s = BallState { position: Vec2::new(0.0, 0.6), velocity: Vec2::new(1.0, 1.0), spin: 0.0, t: 0.0 };
         let later = roll(&c, &w, s, 0.3);
         let (vn, vt) = (-later.velocity.y, later.velocity.x);
         assert!((vn / vt - 0.6 / 0.85).abs() < 0.03, "{later:?}");
         // Into the goal: off its back and out again, slower.
-        let s = BallState { position: Vec2::new(1.0, 0.0), velocity: Vec2::new(2.0, 0.0), t: 0.0 };
+        let s = BallState { position: Vec2::new(1.0, 0.0), velocity: Vec2::new(2.0, 0.0), spin: 0.0, t: 0.0 };
         let inside = roll(&c, &w, s, 0.3);
         assert!(w.goal_side(inside.position.x, inside.position.y).is_some(), "{inside:?}");
         let later = roll(&c, &w, s, 2.0);
         assert!(later.position.x < w.half_length() && later.velocity.x < 0.0, "{later:?}");
         // Into the goal at an angle: its side wall keeps it in.
-        let s = BallState { position: Vec2::new(1.30, 0.20), velocity: Vec2::new(2.0, 0.6), t: 0.0 };
+        let s =
+            BallState { position: Vec2::new(1.30, 0.20), velocity: Vec2::new(2.0, 0.6), spin: 0.0, t: 0.0 };
         let later = roll(&c, &w, s, 0.2);
         assert!(later.position.x > w.half_length() && later.position.y.abs() < w.half_goal(), "{later:?}");
         assert!(later.velocity.y < 0.0, "{later:?}");
         // Beside the mouth, the end wall turns it back; at the post, the post does.
-        let s = BallState { position: Vec2::new(1.0, 0.4), velocity: Vec2::new(2.0, 0.0), t: 0.0 };
+        let s = BallState { position: Vec2::new(1.0, 0.4), velocity: Vec2::new(2.0, 0.0), spin: 0.0, t: 0.0 };
         let later = roll(&c, &w, s, 0.4);
         assert!(later.velocity.x < 0.0 && later.position.x < w.half_length(), "{later:?}");
         let post = Vec2::new(w.half_length(), w.half_goal());
-        let s = BallState { position: Vec2::new(1.0, post.y + 0.01), velocity: Vec2::new(2.0, 0.0), t: 0.0 };
+        let s = BallState {
+            position: Vec2::new(1.0, post.y + 0.01),
+            velocity: Vec2::new(2.0, 0.0),
+            spin: 0.0,
+            t: 0.0,
+        };
         let later = roll(&c, &w, s, 0.4);
-        assert!(later.velocity.x < 0.0 && later.velocity.y > 0.0, "off the post, outwards: {later:?}");
+        assert!(
+            later.velocity.x < 0.0 && later.velocity.y.abs() < 1e-3,
+            "beside the post: the face: {later:?}"
+        );
+        let s = BallState { position: Vec2::new(1.0, post.y - 0.01), ..s };
+        let later = roll(&c, &w, s, 0.4);
+        assert!(later.velocity.x < 0.0 && later.velocity.y < -0.1, "off the post, into the mouth: {later:?}");
         // A ball that stops on its own: 1 m/s at 0.4 m/s² rolls 1.25 m.
-        let s = BallState { position: Vec2::new(-0.6, 0.0), velocity: Vec2::new(1.0, 0.0), t: 0.0 };
+        let s =
+            BallState { position: Vec2::new(-0.6, 0.0), velocity: Vec2::new(1.0, 0.0), spin: 0.0, t: 0.0 };
         let later = roll(&c, &w, s, 5.0);
         assert!((later.position.x - 0.65).abs() < 0.01 && later.velocity == Vec2::ZERO, "{later:?}");
     }
@@ -585,7 +638,7 @@ mod tests {
             (Vec2::new(0.9, 0.27), Vec2::new(3.0, 0.0)),
             (Vec2::new(1.0, 0.0), Vec2::new(2.5, 1.6)),
         ] {
-            let start = BallState { position: from, velocity: v, t: 0.0 };
+            let start = BallState { position: from, velocity: v, spin: 0.0, t: 0.0 };
             let mut f = BallFilter::new(c, field);
             for i in 0..60 {
                 let t = f64::from(i) / 60.0;
@@ -605,7 +658,7 @@ mod tests {
         let c = BallFilterConfig::default();
         let field = FieldGeometry::ROBOCUP99;
         // 1e-25 m/s a component: its length underflows to zero in f32.
-        let s = BallState { position: Vec2::new(0.3, 0.1), velocity: Vec2::splat(1e-25), t: 0.0 };
+        let s = BallState { position: Vec2::new(0.3, 0.1), velocity: Vec2::splat(1e-25), spin: 0.0, t: 0.0 };
         assert_eq!(s.velocity.length(), 0.0, "the case: a length that underflows");
         let later = roll(&c, &field, s, 0.5);
         assert_eq!((later.position, later.velocity), (s.position, Vec2::ZERO));

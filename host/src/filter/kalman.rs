@@ -54,23 +54,21 @@ impl ConstantVelocity {
 
     /// A bounce off the wall `normal · q = at` (`normal` a unit vector into the field, m): the
     /// position gone past it comes back at `restitution`'s share, the normal velocity turns
-    /// round times `restitution` and the along-wall one is scaled by `along`; the covariance
-    /// goes through the same linear map, and the along-wall velocity gains variance
-    /// `along_sigma²` (m²/s²).
-    pub fn reflect(&mut self, normal: Vec2, at: f32, restitution: f32, along: f32, along_sigma: f32) {
+    /// round times `restitution`, the velocity along the tangent `normal.perp()` changes by
+    /// `along_dv` (m/s); the covariance goes through the same linear map, and the along-wall
+    /// velocity gains variance `along_sigma²` (m²/s²).
+    pub fn reflect(&mut self, normal: Vec2, at: f32, restitution: f32, along_dv: f32, along_sigma: f32) {
         let n = Vector2::new(normal.x, normal.y);
+        let t = Vector2::new(-normal.y, normal.x);
         let nn = n * n.transpose();
         let jp = Matrix2::identity() - nn * (1.0 + restitution);
-        let jv = -nn * restitution + (Matrix2::identity() - nn) * along;
+        let jv = Matrix2::identity() - nn * (1.0 + restitution);
         let mut j = Matrix4::zeros();
         j.fixed_view_mut::<2, 2>(0, 0).copy_from(&jp);
         j.fixed_view_mut::<2, 2>(2, 2).copy_from(&jv);
         let offset = n * (at * (1.0 + restitution));
-        self.x = j * self.x;
-        self.x[0] += offset[0];
-        self.x[1] += offset[1];
+        self.x = j * self.x + Vector4::new(offset[0], offset[1], t[0] * along_dv, t[1] * along_dv);
         self.p = j * self.p * j.transpose();
-        let t = Vector2::new(-normal.y, normal.x);
         let q = t * t.transpose() * (along_sigma * along_sigma);
         let mut pv = self.p.fixed_view_mut::<2, 2>(2, 2);
         pv += q;

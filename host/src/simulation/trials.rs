@@ -369,7 +369,7 @@ pub fn keeper(seed: u64, brain: BrainConfig, who: Keeper, from_x: (f32, f32), sp
     let r = config.ball.radius + 0.002;
     let hx = field.half_length();
     let reaches = |from: Vec2, v: Vec2| {
-        let mut s = crate::filter::ball::BallState { position: from, velocity: v, t: 0.0 };
+        let mut s = crate::filter::ball::BallState { position: from, velocity: v, spin: 0.0, t: 0.0 };
         for _ in 0..200 {
             s = crate::filter::ball::roll(&brain.world.ball, &field, s, s.t + 0.02);
             if s.position.x <= -hx {

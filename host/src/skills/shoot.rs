@@ -340,7 +340,7 @@ pub enum KickEnd {
 /// `danger_m_s` there (0: always).
 pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, danger_m_s: f32) -> KickEnd {
     const STEP_S: f64 = 0.02;
-    let mut s = BallState { position: ball, velocity, t: 0.0 };
+    let mut s = BallState { position: ball, velocity, spin: 0.0, t: 0.0 };
     let steps = (f64::from(cfg.kick_horizon_s) / STEP_S).ceil() as u32;
     for _ in 0..steps {
         s = roll(cx.ball, cx.field, s, s.t + STEP_S);
