@@ -5,8 +5,9 @@
 //! (`ball_trials::ACQUIRE_S`).
 //!
 //! `cargo bench -p host --bench ball_trials` (`TRIALS_SCALE=0.2` for a fifth of the runs;
-//! `SEED_OFFSET=100000` for seeds of one's own, to tune on). Run k has seed `SEED_OFFSET + k`,
-//! burst run k `SEED_OFFSET + 50000 + k`.
+//! `SEED_OFFSET=100000` for seeds of one's own, to tune on; `BRAIN_CONFIG=FILE.toml` for a
+//! world model configured as `--config` does). Run k has seed `SEED_OFFSET + k`, burst run k
+//! `SEED_OFFSET + 50000 + k`.
 
 use host::{
     simulation::ball_trials::{self, FrameSample},
@@ -42,7 +43,17 @@ fn main() {
     let offset: u64 = std::env::var("SEED_OFFSET").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
     let n = |k: u64| ((k as f64 * scale).ceil() as u64).max(1);
     let config = SimConfig::default();
-    let world = WorldConfig::default();
+    let world = match std::env::var_os("BRAIN_CONFIG") {
+        None => WorldConfig::default(),
+        Some(path) => {
+            host::BrainConfig::load(std::path::Path::new(&path))
+                .unwrap_or_else(|e| {
+                    eprintln!("BRAIN_CONFIG: {e}");
+                    std::process::exit(2);
+                })
+                .world
+        }
+    };
 
     let runs: Vec<Vec<FrameSample>> = (0..n(300))
         .map(|k| ball_trials::play(&config, world, &ball_trials::draw(&config.field, offset + k)))
@@ -63,8 +74,8 @@ fn main() {
     let aheads = frames.clone().filter_map(|s| s.ahead);
     let mut free: Vec<f32> = aheads.clone().filter(|a| !a.wall_in_window).map(|a| a.error_m).collect();
     let mut walls: Vec<f32> = aheads.clone().filter(|a| a.wall_in_window).map(|a| a.error_m).collect();
-    let goal_windows = aheads.clone().filter(|a| a.truth_in_goal || a.predicted_in_goal).count();
-    let goal_wrong = aheads.clone().filter(|a| a.truth_in_goal != a.predicted_in_goal).count();
+    let goal_windows = aheads.clone().filter(|a| a.truth_goal() == Some(true)).count();
+    let goal_wrong = aheads.clone().filter(|a| a.goal_wrong()).count();
     println!(
         "ball filter over the whole field: {} runs, seeds {offset} up, {contacts} wall contacts",
         runs.len()
@@ -76,7 +87,8 @@ fn main() {
     println!("  0.5 s ahead, free rolls:  {}", mm(&mut free));
     println!("  0.5 s ahead, wall hits:   {}", mm(&mut walls));
     println!(
-        "  0.5 s ahead, into a goal or predicted so: {goal_windows} windows, {goal_wrong} on the wrong side"
+        "  0.5 s ahead, into a goal: {goal_windows} windows in; of all decided (no entry within {:.0} ms of the horizon) {goal_wrong} wrong",
+        ball_trials::GOAL_MARGIN_S * 1e3
     );
 
     let bursts: Vec<Vec<FrameSample>> = (0..n(200))

@@ -47,20 +47,10 @@ fn main() {
     let n = |k: u64| ((k as f64 * scale).ceil() as u64).max(1);
     let brain = match std::env::var_os("BRAIN_CONFIG") {
         None => BrainConfig::default(),
-        Some(path) => {
-            let path = std::path::Path::new(&path);
-            let parsed =
-                camera::text_file::read(path, "brain configuration").map_err(|e| e.to_string()).and_then(
-                    |text| BrainConfig::from_toml(&text).map_err(|e| format!("{}: {e}", path.display())),
-                );
-            match parsed {
-                Ok(b) => b,
-                Err(e) => {
-                    eprintln!("BRAIN_CONFIG: {e}");
-                    std::process::exit(2);
-                }
-            }
-        }
+        Some(path) => BrainConfig::load(std::path::Path::new(&path)).unwrap_or_else(|e| {
+            eprintln!("BRAIN_CONFIG: {e}");
+            std::process::exit(2);
+        }),
     };
     let families =
         std::env::var("FAMILIES").unwrap_or_else(|_| "goto,obstacles,intercept,shoot,keeper".into());

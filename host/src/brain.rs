@@ -147,6 +147,16 @@ impl BrainConfig {
         Ok(c)
     }
 
+    /// Reads a configuration from the TOML file at `path` (at most 1 MiB of UTF-8, see
+    /// `camera::text_file`), as [`BrainConfig::from_toml`] does.
+    ///
+    /// # Errors
+    /// The file cannot be read or is not a configuration; the message names the file.
+    pub fn load(path: &std::path::Path) -> Result<Self, String> {
+        let text = camera::text_file::read(path, "brain configuration").map_err(|e| e.to_string())?;
+        Self::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
     /// The configuration as TOML (every value, defaults included).
     ///
     /// # Errors

@@ -385,10 +385,7 @@ mod play {
             jobs: a.jobs.unwrap_or(cores),
             shard,
             brain: match &a.config {
-                Some(path) => {
-                    let text = camera::text_file::read(path, "brain configuration")?;
-                    BrainConfig::from_toml(&text).with_context(|| format!("{}", path.display()))?
-                }
+                Some(path) => BrainConfig::load(path).map_err(anyhow::Error::msg)?,
                 None => BrainConfig::default(),
             },
         };

@@ -43,6 +43,10 @@ pub struct BallFilterConfig {
     /// Standard deviation of the along-wall speed after a bounce, as a share of it (the spin
     /// the ball brings is estimated only from the bounces the filter saw; dimensionless).
     pub bounce_sigma: f32,
+    /// Standard deviation of the velocity after a bounce off a post, as a share of the speed,
+    /// in every direction (a corner's normal depends on the contact to the millimetre, and
+    /// the simulator's speculative contacts take it a step early; dimensionless).
+    pub post_bounce_sigma: f32,
     /// Ball radius, m.
     pub radius_m: f32,
     /// Below this speed the ball is at rest: its velocity is zero, in the filter and in the
@@ -63,6 +67,7 @@ impl Default for BallFilterConfig {
             wall_restitution: 0.6,
             wall_friction: 0.15,
             bounce_sigma: 0.1,
+            post_bounce_sigma: 0.5,
             radius_m: BallModel::GOLF.radius_m,
             rest_speed_m_s: 1e-3,
         }
@@ -203,11 +208,14 @@ impl BallFilter {
                 // The walls are in the process model: a state carried past one bounces (a
                 // corner is two walls).
                 for _ in 0..2 {
-                    let Some(b) = rebound(&c, &self.field, kf.position(), kf.velocity(), self.spin) else {
+                    let Some(b) = rebound(&c, &self.field, kf.position(), kf.velocity(), self.spin, h) else {
                         break;
                     };
                     let along = b.normal.perp_dot(kf.velocity()).abs();
                     kf.reflect(b.normal, b.at, b.restitution, b.along_dv, c.bounce_sigma * along);
+                    if b.post {
+                        kf.add_velocity_variance((c.post_bounce_sigma * kf.velocity().length()).powi(2));
+                    }
                     self.spin = b.spin;
                 }
             }
@@ -375,6 +383,8 @@ pub struct Rebound {
     pub along_dv: f32,
     /// The spin after, rad/s.
     pub spin: f32,
+    /// Whether the wall is a post (a corner, not a face).
+    pub post: bool,
 }
 
 /// The wall the ball's centre at `p`, moving at `v` (field frame), has gone past, if any, among
@@ -387,15 +397,22 @@ pub struct Rebound {
 /// `spin` (rad/s, counter-clockwise) times its radius; the impulse that changes the speed by
 /// `j` changes the spin by `2j / r` (a disc: I = m r² / 2), so a ball that comes to roll on the
 /// wall keeps two thirds of its speed along it.
-pub fn rebound(c: &BallFilterConfig, field: &FieldGeometry, p: Vec2, v: Vec2, spin: f32) -> Option<Rebound> {
+pub fn rebound(
+    c: &BallFilterConfig,
+    field: &FieldGeometry,
+    p: Vec2,
+    v: Vec2,
+    spin: f32,
+    step_s: f32,
+) -> Option<Rebound> {
     let r = c.radius_m;
     let (hl, hw, hg, depth) = (field.half_length(), field.half_width(), field.half_goal(), field.goal_depth);
     let (sx, sy) = (if p.x >= 0.0 { 1.0 } else { -1.0 }, if p.y >= 0.0 { 1.0 } else { -1.0 });
-    // (time back to the crossing, inward normal, line offset)
-    let mut best: Option<(f32, Vec2, f32)> = None;
-    let mut consider = |t: f32, n: Vec2, at: f32| {
+    // (time back to the crossing, inward normal, line offset, a post)
+    let mut best: Option<(f32, Vec2, f32, bool)> = None;
+    let mut consider = |t: f32, n: Vec2, at: f32, post: bool| {
         if t.is_finite() && t >= 0.0 && best.is_none_or(|b| t < b.0) {
-            best = Some((t, n, at));
+            best = Some((t, n, at, post));
         }
     };
     // Straight walls: (normal axis 0 for x, the centre's limit |q| <= lim, and whether the
@@ -403,45 +420,53 @@ pub fn rebound(c: &BallFilterConfig, field: &FieldGeometry, p: Vec2, v: Vec2, sp
     let back =
         |q: f32, vq: f32, lim: f32| (q.abs() > lim && q * vq > 0.0).then(|| (q.abs() - lim) / vq.abs());
     if let Some(t) = back(p.y, v.y, hw - r) {
-        consider(t, Vec2::new(0.0, -sy), -(hw - r));
+        consider(t, Vec2::new(0.0, -sy), -(hw - r), false);
     }
     if let Some(t) = back(p.x, v.x, hl - r) {
         // The end wall beside the mouth (the centre beside it, or at a post).
         if p.y.abs() > hg - r && (p.y - v.y * t).abs() >= hg {
-            consider(t, Vec2::new(-sx, 0.0), -(hl - r));
+            consider(t, Vec2::new(-sx, 0.0), -(hl - r), false);
         }
     }
     if let Some(t) = back(p.y, v.y, hg - r) {
         // A goal's side, behind the goal line (the centre too).
         let x = (p.x - v.x * t).abs();
         if p.x.abs() > hl - r && x >= hl && x <= hl + depth {
-            consider(t, Vec2::new(0.0, -sy), -(hg - r));
+            consider(t, Vec2::new(0.0, -sy), -(hg - r), false);
         }
     }
     if let Some(t) = back(p.x, v.x, hl + depth - r) {
         // A goal's back.
         if (p.y - v.y * t).abs() < hg {
-            consider(t, Vec2::new(-sx, 0.0), -(hl + depth - r));
+            consider(t, Vec2::new(-sx, 0.0), -(hl + depth - r), false);
         }
     }
-    // The nearest post, a point: the ball's centre within its radius, moving towards it, and
-    // at the contact in front of the goal line and within the mouth (elsewhere a face of the
-    // wall is nearer than the corner).
+    // The nearest post, a point: the ball's centre within its radius, having come in within
+    // the last step (`step_s`: a fast ball's centre can be past its nearest approach by then),
+    // and at the contact in front of the goal line and within the mouth (elsewhere a face of
+    // the wall is nearer than the corner).
     let post = Vec2::new(sx * hl, sy * hg);
     let m = p - post;
-    if m.length_squared() < r * r && m.dot(v) < 0.0 {
+    if m.length_squared() < r * r && (m.dot(v) < 0.0 || v.length() * step_s > r - m.length()) {
         let (mv, vv) = (m.dot(v), v.length_squared());
         let t = (mv + (mv * mv + vv * (r * r - m.length_squared())).sqrt()) / vv;
         let contact = m - v * t;
         if contact.x * sx < 0.0 && contact.y * sy < 0.0 {
             let n = contact.normalize_or(-v.normalize_or(Vec2::X));
-            consider(t, n, n.dot(post) + r);
+            consider(t, n, n.dot(post) + r, true);
         }
     }
-    let (_, normal, at) = best?;
+    let (_, normal, at, post) = best?;
     let contact = normal.perp().dot(v) - spin * r;
     let j = friction_impulse(c, normal.dot(v).abs(), contact) * contact.signum();
-    Some(Rebound { normal, at, restitution: c.wall_restitution, along_dv: -j, spin: spin + 2.0 * j / r })
+    Some(Rebound {
+        normal,
+        at,
+        restitution: c.wall_restitution,
+        along_dv: -j,
+        spin: spin + 2.0 * j / r,
+        post,
+    })
 }
 
 /// The change of along-wall speed a bounce's friction makes, m/s: [`BallFilterConfig::
@@ -490,7 +515,7 @@ pub fn roll(c: &BallFilterConfig, field: &FieldGeometry, s: BallState, t_s: f64)
         v = v / speed * new_speed;
         // A corner is two walls.
         for _ in 0..2 {
-            let Some(b) = rebound(c, field, p, v, spin) else { break };
+            let Some(b) = rebound(c, field, p, v, spin, dt) else { break };
             (p, v) = b.apply(p, v);
             spin = b.spin;
         }

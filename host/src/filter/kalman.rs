@@ -74,6 +74,12 @@ impl ConstantVelocity {
         pv += q;
     }
 
+    /// Adds `variance` (m²/s²) to each velocity component's: the motion became uncertain.
+    pub fn add_velocity_variance(&mut self, variance: f32) {
+        self.p[(2, 2)] += variance;
+        self.p[(3, 3)] += variance;
+    }
+
     /// Squared Mahalanobis distance of a position measurement `z` (standard deviation `sigma`).
     pub fn distance2(&self, z: Vec2, sigma: f32) -> f32 {
         let (y, s_inv) = self.innovation(z, sigma);

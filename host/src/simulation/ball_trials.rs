@@ -27,6 +27,11 @@ use crate::{
 pub const RUN_S: f64 = 3.0;
 /// The prediction horizon measured, s.
 pub const AHEAD_S: f64 = 0.5;
+/// Whether the ball goes into a goal within the horizon is judged only where the truth decides
+/// it by this much: the true ball enters at least this long before the horizon ends, or not
+/// until at least this long after it, s (an entry at the horizon's edge is a matter of
+/// milliseconds, which a prediction cannot be held to).
+pub const GOAL_MARGIN_S: f64 = 0.05;
 /// Frames without the ball in a burst run.
 pub const BURST_FRAMES: u32 = 10;
 /// The filter acquires the ball over its first frames (the first has no speed yet): the
@@ -148,10 +153,12 @@ pub struct Ahead {
     pub error_m: f32,
     /// Whether the ball touched a wall within the window.
     pub wall_in_window: bool,
-    /// Whether the true ball entered a goal within the window.
-    pub truth_in_goal: bool,
-    /// Whether the predicted trajectory enters a goal within the window.
-    pub predicted_in_goal: bool,
+    /// When the true ball first entered a goal after the prediction was made, s after it
+    /// (looked for up to [`AHEAD_S`] + [`GOAL_MARGIN_S`]).
+    pub truth_entry_s: Option<f64>,
+    /// When the predicted trajectory first enters a goal, s after it was made (within
+    /// [`AHEAD_S`]).
+    pub predicted_entry_s: Option<f64>,
 }
 
 /// Plays `run` with the world model configured as `world`; one sample per camera frame.
@@ -160,13 +167,15 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
     let mut sim = Sim::new(SimConfig { seed: run.seed, ..*config }, &setup(run));
     let mut model = WorldModel::new(world, RobotModel::default(), field);
     let mut samples: Vec<FrameSample> = Vec::new();
-    // (sample index, due time, predicted position, predicted into a goal, made at)
-    let mut pending: Vec<(usize, f64, Vec2, bool, f64)> = Vec::new();
+    // (sample index, due time, predicted position, predicted entry into a goal, made at)
+    let mut pending: Vec<(usize, f64, Vec2, Option<f64>, f64)> = Vec::new();
+    // The true ball at each step: (t, position), for the error at a window's end.
+    let mut truth: Vec<(f64, Vec2)> = Vec::new();
     let mut contacts: Vec<(f64, bool)> = Vec::new();
     let mut in_goal: Vec<f64> = Vec::new();
     let mut v_prev = run.velocity;
     let mut first_seen: Option<f64> = None;
-    while sim.time() < RUN_S + AHEAD_S {
+    while sim.time() < RUN_S + AHEAD_S + GOAL_MARGIN_S {
         let frame = sim.step();
         let t = sim.time();
         let b = sim.ball();
@@ -180,15 +189,17 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
         if field.goal_side(p.x, p.y).is_some() {
             in_goal.push(t);
         }
-        pending.retain(|&(i, due, predicted, predicted_in_goal, made)| {
-            if due > t + 1e-9 {
+        truth.push((t, p));
+        pending.retain(|&(i, due, predicted, predicted_entry_s, made)| {
+            if due + GOAL_MARGIN_S > t + 1e-9 {
                 return true;
             }
+            let at_due = truth.iter().find(|(tt, _)| *tt >= due - 1e-9).map_or(p, |(_, q)| *q);
             samples[i].ahead = Some(Ahead {
-                error_m: (predicted - p).length(),
+                error_m: (predicted - at_due).length(),
                 wall_in_window: contacts.iter().any(|&(c, _)| c > made && c <= due),
-                truth_in_goal: in_goal.iter().any(|&g| g > made && g <= due),
-                predicted_in_goal,
+                truth_entry_s: in_goal.iter().find(|&&g| g >= made - 1e-9).map(|g| (g - made).max(0.0)),
+                predicted_entry_s,
             });
             false
         });
@@ -226,8 +237,12 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
         }
         let filter = model.ball_filter().expect("a model that sees the ball has a filter");
         if let Some(tr) = filter.trajectory(t, AHEAD_S, 0.01) {
-            let into = tr.samples().iter().any(|s| field.goal_side(s.position.x, s.position.y).is_some());
-            pending.push((i, t + AHEAD_S, tr.at(AHEAD_S).position, into, t));
+            let entry = tr
+                .samples()
+                .iter()
+                .find(|s| field.goal_side(s.position.x, s.position.y).is_some())
+                .map(|s| s.t - t);
+            pending.push((i, t + AHEAD_S, tr.at(AHEAD_S).position, entry, t));
         }
     }
     samples
@@ -237,4 +252,23 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
 /// brain's frame is the field's).
 fn update(model: &mut WorldModel, frame: &DetectionFrame, received_s: f64) {
     model.update(frame, TeamColor::Yellow, 1.0, Some(received_s));
+}
+
+impl Ahead {
+    /// Whether the truth decides the goal question (see [`GOAL_MARGIN_S`]), and if so whether
+    /// the ball went in: `Some(true)` entered by the horizon less the margin, `Some(false)`
+    /// not by the horizon plus it.
+    pub fn truth_goal(&self) -> Option<bool> {
+        match self.truth_entry_s {
+            Some(e) if e <= AHEAD_S - GOAL_MARGIN_S => Some(true),
+            Some(e) if e <= AHEAD_S + GOAL_MARGIN_S => None,
+            _ => Some(false),
+        }
+    }
+
+    /// Whether the prediction said "into a goal within the horizon" where the truth decided
+    /// otherwise.
+    pub fn goal_wrong(&self) -> bool {
+        self.truth_goal().is_some_and(|g| g != self.predicted_entry_s.is_some())
+    }
 }
