@@ -32,7 +32,7 @@ mutations=(
   "failsafe never trips|firmware/src/failsafe.rs|Some(t) if now - t < self.timeout => true,|Some(_) => true,|fuzz failsafe_unit qemu_test"
   "failsafe default 200 ms|firmware/src/failsafe.rs|Duration::from_millis(100);|Duration::from_millis(200);|failsafe_unit"
   "team check removed|proto/src/downlink.rs|wire::check_team(frame.team, team)?;|let _ = team;|closed_loop"
-  "friction-free ball predict step|host/src/filter/ball.rs|-v / speed * (c.rolling_deceleration * dt).min(speed)|-v / speed * (0.0 * dt).min(speed)|perception"
+  "friction-free ball predict step|host/src/filter/ball.rs|-v / speed * (c.rolling_deceleration * h).min(speed)|-v / speed * (0.0 * h).min(speed)|perception"
 )
 
 replace() { # file text replacement: exactly one occurrence, or the script stops

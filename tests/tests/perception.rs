@@ -55,11 +55,11 @@ fn ball_filter_accuracy_now_and_half_a_second_ahead() {
     }
     let (now, ahead) = (median(now_err), median(ahead_err));
     println!("ball position error, median: now {:.2} mm, 0.5 s ahead {:.1} mm", now * 1e3, ahead * 1e3);
-    // Measured (seeded, so the same on every machine): now 1.85 mm, 0.5 s ahead 9.0 mm. The
-    // bounds leave 60 % and 22 % of headroom; the one ahead is what a filter without its
-    // rolling friction breaks (a friction-free predict step gives 13.4 mm; scripts/mutants.sh).
+    // Measured (seeded, so the same on every machine): now 1.78 mm, 0.5 s ahead 7.6 mm. The
+    // bounds leave 69 % and 25 % of headroom; the one ahead is what a filter without its
+    // rolling friction breaks (a friction-free predict step gives 11.0 mm; scripts/mutants.sh).
     assert!(now <= 0.003, "ball now: {now} m");
-    assert!(ahead <= 0.011, "ball 0.5 s ahead: {ahead} m");
+    assert!(ahead <= 0.0095, "ball 0.5 s ahead: {ahead} m");
 }
 
 #[test]
@@ -110,4 +110,57 @@ fn robot_heading_accuracy_while_driving() {
     // Issue 11 asks 5° at the 90th percentile; measured 2.26° (it was 11.6° with the torque
     // standing from step to step).
     assert!(p90 <= 3.0, "heading, 90th percentile: {p90} deg");
+}
+
+fn quantile(v: &mut [f32], q: f64) -> f32 {
+    v.sort_by(f32::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+#[test]
+fn ball_filter_over_the_whole_field_through_wall_bounces() {
+    // Issue 11's measurement on a sample (the bench `ball_trials` runs 300 and 200): balls from
+    // anywhere at 0.5–4 m/s, and bursts of 10 missed frames across a bounce.
+    use host::simulation::ball_trials::{self, FrameSample};
+    let config = SimConfig::default();
+    let world = host::world::WorldConfig::default();
+    let runs: Vec<Vec<FrameSample>> =
+        (0..60).map(|k| ball_trials::play(&config, world, &ball_trials::draw(&config.field, k))).collect();
+    let frames: Vec<&FrameSample> = runs.iter().flatten().filter(|s| s.acquired).collect();
+    assert!(frames.iter().all(|s| s.finite), "a non-finite ball estimate");
+    let mut now: Vec<f32> = frames.iter().filter_map(|s| s.now_error_m).collect();
+    let mut after: Vec<f32> =
+        frames.iter().filter(|s| s.since_contact_s <= 0.25).filter_map(|s| s.now_error_m).collect();
+    let mut walls: Vec<f32> =
+        frames.iter().filter_map(|s| s.ahead).filter(|a| a.wall_in_window).map(|a| a.error_m).collect();
+    let (now_med, after_p90, now_max) =
+        (quantile(&mut now, 0.5), quantile(&mut after, 0.9), quantile(&mut now, 1.0));
+    let (wall_med, wall_p90) = (quantile(&mut walls, 0.5), quantile(&mut walls, 0.9));
+    let bursts: Vec<f32> = (0..40)
+        .filter_map(|k| {
+            let r = ball_trials::play(&config, world, &ball_trials::draw_burst(&config, 50_000 + k));
+            let hidden = r.iter().position(|s| s.hidden)?;
+            r[hidden..].iter().find(|s| !s.hidden && s.ball_in_frame).and_then(|s| s.now_error_m)
+        })
+        .collect();
+    let burst_med = quantile(&mut bursts.clone(), 0.5);
+    println!(
+        "whole field: now median {:.1} mm, p90 within 0.25 s of a wall {:.1} mm, max {:.1} mm; 0.5 s ahead across a wall median {:.1} mm, p90 {:.1} mm; first frame after a 10-frame burst median {:.1} mm",
+        now_med * 1e3,
+        after_p90 * 1e3,
+        now_max * 1e3,
+        wall_med * 1e3,
+        wall_p90 * 1e3,
+        burst_med * 1e3
+    );
+    // Seeded, so the same everywhere: measured 1.8 mm, 3.7 mm, 9.0 mm; 8.5 mm, 20.9 mm; 3.5 mm.
+    // The bounds are the issue's targets where those are tighter, else about 1.4 × the
+    // figure: a filter whose update has no walls (its prediction still bouncing) gives 8.7 mm
+    // after a wall, 57.9 mm at most, 37.8 mm at the 90th percentile ahead and 19.2 mm after a
+    // burst, and fails all four.
+    assert!(now_med <= 0.002, "ball now, median: {now_med} m");
+    assert!(after_p90 <= 0.005, "ball now within 0.25 s of a wall, 90th percentile: {after_p90} m");
+    assert!(now_max <= 0.013, "ball now, max: {now_max} m");
+    assert!(wall_med <= 0.012 && wall_p90 <= 0.029, "0.5 s ahead across a wall: {wall_med} m, {wall_p90} m");
+    assert!(burst_med <= 0.005, "first frame after a burst of misses: {burst_med} m");
 }
