@@ -1,7 +1,8 @@
 //! The ball filter over the whole field (issue 11; a bench binary, the figures go in
 //! host/README.md): 300 runs from anywhere at 0.5–4 m/s (`simulation::ball_trials::draw`) and
 //! 200 runs at a wall with a burst of 10 missed frames about the bounce (`draw_burst`), on the
-//! simulator's default camera. Frames count from 0.1 s after the ball was first in one
+//! simulator's default camera; and 300 chases over the whole field (`ball_trials::chase`, seeds
+//! `SEED_OFFSET + 70000 + k`). Frames count from 0.1 s after the ball was first in one
 //! (`ball_trials::ACQUIRE_S`).
 //!
 //! `cargo bench -p host --bench ball_trials` (`TRIALS_SCALE=0.2` for a fifth of the runs;
@@ -103,4 +104,22 @@ fn main() {
         .collect();
     println!("burst of {} missed frames across a bounce: {} runs", ball_trials::BURST_FRAMES, bursts.len());
     println!("  error at the first frame back: {}", mm(&mut back));
+
+    let brain = host::BrainConfig { world, ..host::BrainConfig::default() };
+    let chases: Vec<_> =
+        (0..n(300)).map(|k| ball_trials::chase(&config, brain, offset + 70_000 + k)).collect();
+    let mut heading: Vec<f32> = chases.iter().flat_map(|c| c.heading_errors_deg.iter().copied()).collect();
+    let nonfinite: u32 = chases.iter().map(|c| c.nonfinite_frames).sum();
+    let refused: u64 = chases.iter().map(|c| c.rejected_commands).sum();
+    println!(
+        "chases over the whole field (robot and ball anywhere, ball at 0.5–4 m/s): {} runs",
+        chases.len()
+    );
+    println!(
+        "  heading error: median {:.2}°, p90 {:.2}°, max {:.1}° (n = {}); non-finite frames {nonfinite}, commands refused {refused}",
+        quantile(&mut heading, 0.5),
+        quantile(&mut heading, 0.9),
+        quantile(&mut heading, 1.0),
+        heading.len()
+    );
 }

@@ -272,3 +272,75 @@ impl Ahead {
         self.truth_goal().is_some_and(|g| g != self.predicted_entry_s.is_some())
     }
 }
+
+/// One chase over the whole field: our robot, anywhere, at any heading, drives at a ball
+/// anywhere rolling at 0.5–4 m/s (the brain's chase task, no strategy) for [`RUN_S`], and goes
+/// on pushing it after it reaches it (into walls and corners too).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChaseRun {
+    /// The seed.
+    pub seed: u64,
+    /// Per frame after the first 0.3 s: the belief's heading error against the true heading
+    /// at the belief's time, degrees.
+    pub heading_errors_deg: Vec<f32>,
+    /// Frames with a non-finite belief (the ball's position or velocity, our robot's pose).
+    pub nonfinite_frames: u32,
+    /// Commands the packer refused (a non-finite wheel speed).
+    pub rejected_commands: u64,
+}
+
+/// The chase of seed `seed` with `brain` (its strategy set aside).
+pub fn chase(config: &SimConfig, brain: crate::BrainConfig, seed: u64) -> ChaseRun {
+    use crate::simulation::SimLoop;
+    let field = config.field;
+    let mut rng = Pcg64::seed_from_u64(seed ^ 0xc4a5_e000);
+    let ball = draw(&field, seed);
+    let margin = 0.1;
+    let robot = sim::RobotSetup {
+        team: TeamColor::Yellow,
+        id: 0,
+        x: rng.random_range(-field.half_length() + margin..field.half_length() - margin),
+        y: rng.random_range(-field.half_width() + margin..field.half_width() - margin),
+        heading: rng.random_range(-core::f32::consts::PI..core::f32::consts::PI),
+    };
+    let setup = Setup {
+        ball_xy: (ball.start.x, ball.start.y),
+        ball_velocity: (ball.velocity.x, ball.velocity.y),
+        robots: vec![robot],
+    };
+    let mut brain = brain;
+    brain.team = TeamColor::Yellow;
+    brain.strategy.variant = crate::strategy::Variant::None;
+    let mut lp = SimLoop::new(SimConfig { seed, ..*config }, &setup, brain);
+    let mut truth: Vec<(f64, f32)> = Vec::new();
+    let mut out =
+        ChaseRun { seed, heading_errors_deg: Vec::new(), nonfinite_frames: 0, rejected_commands: 0 };
+    while lp.sim.time() < RUN_S {
+        let frames = lp.frames;
+        lp.step();
+        if let Some(r) = lp.sim.robot(TeamColor::Yellow, 0) {
+            truth.push((lp.sim.time(), r.heading));
+        }
+        if lp.frames == frames {
+            continue;
+        }
+        let w = lp.brain.world();
+        let ball_ok = w.ball.is_none_or(|b| b.is_finite()) && w.ball_velocity.is_finite();
+        let robot_ok = w.robot(0).is_none_or(|r| r.position.is_finite() && r.heading.is_finite());
+        if !(ball_ok && robot_ok) {
+            out.nonfinite_frames += 1;
+        }
+        if lp.sim.time() < 0.3 {
+            continue;
+        }
+        let Some(r) = w.robot(0) else { continue };
+        // The true heading interpolated to the belief's time.
+        let Some(i) = truth.iter().position(|s| s.0 >= w.now_s) else { continue };
+        let (a, b) = (truth[i.saturating_sub(1)], truth[i]);
+        let k = if b.0 > a.0 { ((w.now_s - a.0) / (b.0 - a.0)) as f32 } else { 0.0 };
+        let at = a.1 + crate::geom::wrap(b.1 - a.1) * k;
+        out.heading_errors_deg.push(crate::geom::wrap(r.heading - at).abs().to_degrees());
+    }
+    out.rejected_commands = lp.rejected_commands;
+    out
+}
