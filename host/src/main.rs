@@ -81,6 +81,27 @@ enum Command {
         #[command(flatten)]
         args: TournamentArgs,
     },
+    /// For a robot on the bench: through the serial radio at PORT, each robot in turn turns its
+    /// wheels forward, then back, then stops (no kick unless asked); prints what came back.
+    RadioTest {
+        /// The radio's serial port (`/dev/ttyUSB0`, `/dev/serial/by-id/...`).
+        port: String,
+        /// Only this robot (default: robots 0 to 4 in turn).
+        #[arg(long)]
+        robot: Option<u8>,
+        /// Baud rate, bit/s.
+        #[arg(long, default_value_t = 115_200)]
+        baud: u32,
+        /// The team's link id (the robots' firmware listens to one).
+        #[arg(long, default_value_t = 0)]
+        link: u8,
+        /// Wheel surface speed, m/s (at most 0.5 on the bench).
+        #[arg(long, default_value_t = 0.2)]
+        speed: f32,
+        /// Kick once halfway through each robot's turn, at this ball speed, m/s.
+        #[arg(long)]
+        kick: Option<f32>,
+    },
     /// The thinnest closed loop: one robot drives to the ball through camera, brain (eq. 1),
     /// proto frames, radio and the real firmware core.
     Chase {
@@ -176,6 +197,9 @@ fn main() -> Result<()> {
             play::scenario(&file, seed, json, trace, vision == Seeing::Pixels)
         }
         Command::Chase { seed } => play::chase(seed),
+        Command::RadioTest { port, robot, baud, link, speed, kick } => {
+            radio_test(&port, robot, baud, link, speed, kick)
+        }
         Command::Tournament { merge: Some(Merge::Merge { files, json, plot }), .. } => {
             play::merge(&files, json, plot.as_deref())
         }
@@ -183,6 +207,59 @@ fn main() -> Result<()> {
         Command::FitTime { trials, seed } => play::fit_time(trials, seed),
         Command::Calibrate { points, initial, out } => calibrate(&points, initial.as_deref(), out.as_deref()),
     }
+}
+
+fn radio_test(
+    port: &str,
+    robot: Option<u8>,
+    baud: u32,
+    link: u8,
+    speed: f32,
+    kick: Option<f32>,
+) -> Result<()> {
+    use host::io::{serial, sink::CommandSink};
+    if !(speed.is_finite() && speed.abs() <= 0.5) {
+        anyhow::bail!("--speed {speed}: a bench test drives at most 0.5 m/s");
+    }
+    if let Some(k) = kick
+        && !(k.is_finite() && (0.0..=10.0).contains(&k))
+    {
+        anyhow::bail!("--kick {k}: not within 0 to 10 m/s");
+    }
+    if robot.is_some_and(|r| usize::from(r) >= proto::MAX_ROBOTS) {
+        anyhow::bail!("--robot: ids are 0 to {}", proto::MAX_ROBOTS - 1);
+    }
+    let config = serial::SerialConfig { port: port.into(), baud, ..Default::default() };
+    let mut radio = serial::SerialRadio::open(config, link)?;
+    let robots: Vec<u8> = robot.map_or_else(|| (0..proto::MAX_ROBOTS as u8).collect(), |r| vec![r]);
+    let (each_s, start) = (1.5, std::time::Instant::now());
+    eprintln!("radio-test on {port}: robots {robots:?}, {speed} m/s forward then back, {each_s} s each");
+    while let Some(set) = serial::bench_test(&robots, start.elapsed().as_secs_f64(), each_s, speed, kick) {
+        if let Err(e) = radio.send(&set) {
+            eprintln!("warning: {e}");
+        }
+        std::thread::sleep(std::time::Duration::from_secs_f64(1.0 / 60.0));
+    }
+    // Every robot stopped before leaving.
+    let _ = radio.send(&proto::msg::CommandSet::empty(start.elapsed().as_secs_f64()));
+    let s = radio.stats();
+    println!(
+        "frames sent {}, ticks with the port down {}, telemetry frames {}",
+        s.frames_sent, s.ticks_down, s.telemetry_frames
+    );
+    for t in radio.telemetry() {
+        println!(
+            "robot {}: battery {} mV, frames accepted {} rejected {}, last seq {}, kicker {}, hardware errors {}",
+            t.robot_id,
+            t.battery_mv,
+            t.frames_accepted,
+            t.frames_rejected,
+            t.last_seq,
+            if t.kicker_ready { "ready" } else { "charging" },
+            t.hw_errors
+        );
+    }
+    Ok(())
 }
 
 fn calibrate(

@@ -51,22 +51,25 @@ pub struct RunStats {
     pub ticks: u64,
     /// Frames the source could not make into detections (skipped; the loop goes on).
     pub frames_refused: u64,
+    /// Ticks whose commands the sink could not send: its link was down (the loop goes on).
+    pub ticks_unsent: u64,
 }
 
 /// Runs `brain` on every frame of `source` under `game`, its commands into `sink`, until the
-/// source has no more frames; `each` sees every tick's output and sink report. A frame the
-/// source cannot make into detections ([`SourceError::Frame`]) is skipped and counted; any
-/// other failure stops the loop.
+/// source has no more frames; `each` sees every tick's output and what the sink did with it (its
+/// report, or the link error). A frame the source cannot make into detections
+/// ([`SourceError::Frame`]) is skipped and counted, as is a tick the sink's link could not
+/// carry ([`SinkError::Link`]: a radio unplugged, which it retries): the brain runs on. Any
+/// other failure of the source stops the loop.
 ///
 /// # Errors
-/// The source failed other than on one frame (a camera gone, a file unreadable), or the sink
-/// failed.
+/// The source failed other than on one frame (a camera gone, a file unreadable).
 pub fn run<S, K>(
     source: &mut S,
     brain: &mut Brain,
     game: &GameState,
     sink: &mut K,
-    mut each: impl FnMut(&TickOutput, &SinkReport),
+    mut each: impl FnMut(&TickOutput, Result<&SinkReport, &SinkError>),
 ) -> Result<RunStats, LoopError>
 where
     S: DetectionSource + ?Sized,
@@ -83,8 +86,13 @@ where
             }
             Err(e) => return Err(e.into()),
         };
-        let (out, report) = cycle(brain, &frame, None, game, sink)?;
-        each(out, &report);
         stats.ticks += 1;
+        match cycle(brain, &frame, None, game, sink) {
+            Ok((out, report)) => each(out, Ok(&report)),
+            Err(e @ SinkError::Link { .. }) => {
+                stats.ticks_unsent += 1;
+                each(brain.output(), Err(&e));
+            }
+        }
     }
 }

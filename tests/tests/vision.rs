@@ -226,6 +226,7 @@ fn the_generic_loop_runs_recorded_frames_through_vision_and_the_brain_into_a_rad
     let mut brain = Brain::default();
     let mut commanded = 0;
     let stats = runtime::run(&mut source, &mut brain, &GameState::RUNNING, &mut sink, |out, report| {
+        let report = report.expect("the buffer always takes the bytes");
         assert!(report.rejected.is_empty(), "{report:?}");
         commanded += out.commands.commands().len();
     })

@@ -5,11 +5,12 @@
 //!   renderer).
 //! - [`source::DetectionSource`]: detection frames (vision over any frame source, the
 //!   simulator's camera model; later SSL-vision and FIRASim).
-//! - [`sink::CommandSink`]: where a tick's commands go (the simulator's radio; later the serial
-//!   radio and other simulators). [`radio::CommandPacker`] makes the proto bytes a radio
-//!   link carries.
+//! - [`sink::CommandSink`]: where a tick's commands go (the simulator's radio, the
+//!   [`serial::SerialRadio`]; later other simulators). [`radio::CommandPacker`] makes the proto
+//!   bytes a radio link carries.
 
 pub mod camera;
 pub mod radio;
+pub mod serial;
 pub mod sink;
 pub mod source;

@@ -1,0 +1,236 @@
+//! The serial radio over a pseudo-terminal pair (serialport's `TTYPort::pair`): the robot side
+//! is the pty's master, our radio opens the slave through a link that a "replug" points at a new
+//! pty, as a `/dev/serial/by-id/...` link follows a dongle. Frames arrive byte-exact; an
+//! unplug and replug loses no tick of the loop (every tick is sent or reported down, and the
+//! frames flow again once the port is back); telemetry is read back.
+
+use std::{
+    io::{Read, Write},
+    path::{Path, PathBuf},
+    time::{Duration, Instant},
+};
+
+use host::io::{
+    radio::CommandPacker,
+    serial::{SerialConfig, SerialError, SerialRadio},
+    sink::CommandSink,
+};
+use proto::msg::{CommandSet, WheelCommand};
+use serialport::{SerialPort, TTYPort};
+
+/// The tests take turns: a pty's master is not closed on exec, so a `cmunited` another test
+/// spawns would inherit it and keep an "unplugged" pty alive.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn turn() -> std::sync::MutexGuard<'static, ()> {
+    ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// A pty pair whose slave is reachable at `link`; the robot's side is the master.
+fn plug(link: &Path) -> TTYPort {
+    let (master, slave) = TTYPort::pair().expect("a pseudo-terminal pair");
+    let name = slave.name().expect("the slave's path");
+    // The radio opens the slave itself (exclusively): this handle goes.
+    drop(slave);
+    let _ = std::fs::remove_file(link);
+    std::os::unix::fs::symlink(&name, link).expect("link to the slave");
+    master
+}
+
+fn tick(i: u32) -> CommandSet {
+    let mut set = CommandSet::empty(f64::from(i) / 60.0);
+    for id in 0..3u8 {
+        let v = 0.1 * f32::from(id) + 0.01 * i as f32;
+        let kick = (i.is_multiple_of(7) && id == 1).then_some(2.5);
+        assert!(set.push(WheelCommand::new(id, v, -v, kick)));
+    }
+    set
+}
+
+/// What the robot's side receives: `want` bytes, or what came within a second, and whatever
+/// else is waiting then.
+fn drain(master: &mut TTYPort, want: usize) -> Vec<u8> {
+    let mut out = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(1);
+    while Instant::now() < deadline {
+        let n = master.bytes_to_read().unwrap_or(0) as usize;
+        if n == 0 {
+            if out.len() >= want {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+            continue;
+        }
+        let mut buf = vec![0; n];
+        let got = master.read(&mut buf).expect("read the master");
+        out.extend_from_slice(&buf[..got]);
+    }
+    out
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cmunited-serial-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir.join("radio")
+}
+
+#[test]
+fn frames_arrive_byte_exact_and_an_unplug_loses_no_tick() {
+    let _turn = turn();
+    let link = scratch("replug");
+    let mut master = plug(&link);
+    let config = SerialConfig {
+        port: link.display().to_string(),
+        baud: 115_200,
+        retry_first_s: 0.01,
+        retry_max_s: 0.04,
+    };
+    let mut radio = SerialRadio::open(config, 3).expect("open the radio");
+    // What the radio should write, tick by tick: the same packer, the same sequence numbers
+    // (the radio packs every tick, sent or not).
+    let mut reference = CommandPacker::new(3);
+    let mut expected = Vec::new();
+    for i in 0..20 {
+        let set = tick(i);
+        expected.extend(reference.pack(&set).bytes);
+        radio.send(&set).expect("the port is up");
+    }
+    assert_eq!(drain(&mut master, expected.len()), expected, "the bytes on the wire");
+
+    // Unplugged: the robot's side goes; ticks go on, each reported down.
+    drop(master);
+    let _ = std::fs::remove_file(&link);
+    let (mut sent, mut down) = (0, 0);
+    for i in 20..40 {
+        let set = tick(i);
+        let _ = reference.pack(&set);
+        match radio.send(&set) {
+            Ok(_) => sent += 1,
+            Err(e) => {
+                assert!(e.to_string().contains(&link.display().to_string()), "{e}");
+                down += 1;
+            }
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    // The first write after the unplug may still land in the kernel's buffer.
+    assert!(down >= 19 && sent + down == 20, "sent {sent}, down {down}");
+    assert!(!radio.is_up());
+
+    // Replugged: a new pty behind the same link; within the back-off the frames flow again.
+    let mut master = plug(&link);
+    std::thread::sleep(Duration::from_millis(60));
+    let mut after = Vec::new();
+    let mut first_up = None;
+    for i in 40..60 {
+        let set = tick(i);
+        let bytes = reference.pack(&set).bytes;
+        if radio.send(&set).is_ok() {
+            first_up.get_or_insert(i);
+            after.extend(bytes);
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    assert_eq!(first_up, Some(40), "the port was back before the first tick after the replug");
+    assert_eq!(drain(&mut master, after.len()), after, "the bytes after the replug");
+    let stats = radio.stats();
+    assert_eq!((stats.failures, stats.reconnects), (1, 1), "{stats:?}");
+    assert_eq!(stats.frames_sent + stats.ticks_down, 60, "every tick sent or reported: {stats:?}");
+
+    // Telemetry read back: the robot answers, the radio decodes it on its next tick.
+    let t = proto::Telemetry {
+        team: 3,
+        robot_id: 1,
+        last_seq: 59,
+        frames_accepted: 40,
+        frames_rejected: 2,
+        battery_mv: 7400,
+        kicker_ready: true,
+        hw_errors: 0,
+    };
+    let mut wire = [0; proto::uplink::MAX_WIRE_LEN];
+    master.write_all(t.to_wire(&mut wire)).expect("the robot answers");
+    // Another team's telemetry on the same channel is not ours.
+    let other = proto::Telemetry { team: 4, ..t };
+    master.write_all(other.to_wire(&mut wire)).expect("another team's");
+    master.flush().expect("flush");
+    std::thread::sleep(Duration::from_millis(20));
+    radio.send(&tick(60)).expect("up");
+    assert_eq!(radio.telemetry(), &[t]);
+    assert_eq!((radio.stats().telemetry_frames, radio.stats().telemetry_rejected), (1, 1));
+    let _ = std::fs::remove_file(&link);
+}
+
+#[test]
+fn a_missing_port_is_a_clear_error_at_the_start() {
+    let _turn = turn();
+    let link = scratch("missing");
+    let _ = std::fs::remove_file(&link);
+    let config = SerialConfig { port: link.display().to_string(), ..SerialConfig::default() };
+    match SerialRadio::open(config, 0) {
+        Err(e @ SerialError::Open { .. }) => assert!(e.to_string().contains("radio"), "{e}"),
+        other => panic!("{other:?}"),
+    }
+    let bad = SerialConfig { retry_first_s: f64::NAN, ..SerialConfig::default() };
+    assert!(matches!(SerialRadio::open(bad, 0), Err(SerialError::Config(_))));
+}
+
+#[test]
+fn radio_test_turns_one_robots_wheels_forward_then_back_and_never_kicks() {
+    let _turn = turn();
+    let link = scratch("bench");
+    let mut master = plug(&link);
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["radio-test", &link.display().to_string(), "--robot", "2", "--speed", "0.1"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run cmunited");
+    // Read the robot's side while the test runs (1.5 s).
+    let mut bytes = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(5);
+    let mut buf = [0u8; 512];
+    let mut child = child;
+    while Instant::now() < deadline {
+        let exited = child.try_wait().expect("wait").is_some();
+        let n = master.bytes_to_read().unwrap_or(0) as usize;
+        let got = if n > 0 { master.read(&mut buf[..n.min(512)]).unwrap_or(0) } else { 0 };
+        bytes.extend_from_slice(&buf[..got]);
+        if exited && got == 0 {
+            break;
+        }
+        if got == 0 {
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+    let out = child.wait_with_output().expect("finished");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut decoder = proto::FrameDecoder::<64>::new();
+    let mut speeds = Vec::new();
+    decoder.feed(&bytes, |raw| {
+        let f = proto::CommandFrame::from_framed(raw, 0).expect("a valid command frame");
+        for r in f.robots.iter() {
+            assert!(!r.kicks(), "a kick nobody asked for");
+        }
+        speeds.push(f.command_for(2).map(|r| (r.v_left_mm_s, r.v_right_mm_s)));
+    });
+    assert!(speeds.len() > 60, "{} frames", speeds.len());
+    let forward = speeds.iter().position(|s| *s == Some((100, 100))).expect("forward at 0.1 m/s");
+    let back = speeds.iter().position(|s| *s == Some((-100, -100))).expect("then back");
+    assert!(forward < back, "forward first");
+    // It ends stopped: the last frame carries no command (or zero) for the robot.
+    assert!(matches!(speeds.last(), Some(None | Some((0, 0)))), "{:?}", speeds.last());
+    let _ = std::fs::remove_file(&link);
+}
+
+#[test]
+fn radio_test_names_a_missing_port() {
+    let _turn = turn();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["radio-test", "/dev/no-such-radio"])
+        .output()
+        .expect("run cmunited");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/dev/no-such-radio"), "{err}");
+}
