@@ -10,10 +10,7 @@
 //! world model configured as `--config` does). Run k has seed `SEED_OFFSET + k`, burst run k
 //! `SEED_OFFSET + 50000 + k`.
 
-use host::{
-    simulation::ball_trials::{self, FrameSample},
-    world::WorldConfig,
-};
+use host::simulation::ball_trials::{self, FrameSample};
 use sim::SimConfig;
 
 fn quantile(v: &mut [f32], q: f64) -> f32 {
@@ -35,26 +32,12 @@ fn mm(v: &mut [f32]) -> String {
 }
 
 fn main() {
-    let quick = !std::env::args().any(|a| a == "--bench");
-    let scale: f64 = std::env::var("TRIALS_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(if quick {
-        0.02
-    } else {
-        1.0
+    let env = host::simulation::trials::BenchEnv::from_env().unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2);
     });
-    let offset: u64 = std::env::var("SEED_OFFSET").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
-    let n = |k: u64| ((k as f64 * scale).ceil() as u64).max(1);
+    let (n, offset, world) = (|k: u64| env.count(k), env.seed_offset, env.brain.world);
     let config = SimConfig::default();
-    let world = match std::env::var_os("BRAIN_CONFIG") {
-        None => WorldConfig::default(),
-        Some(path) => {
-            host::BrainConfig::load(std::path::Path::new(&path))
-                .unwrap_or_else(|e| {
-                    eprintln!("BRAIN_CONFIG: {e}");
-                    std::process::exit(2);
-                })
-                .world
-        }
-    };
 
     let runs: Vec<Vec<FrameSample>> = (0..n(300))
         .map(|k| ball_trials::play(&config, world, &ball_trials::draw(&config.field, offset + k)))

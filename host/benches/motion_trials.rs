@@ -10,10 +10,7 @@
 
 use std::collections::BTreeMap;
 
-use host::{
-    BrainConfig,
-    simulation::trials::{self, Place},
-};
+use host::simulation::trials::{self, Place};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -38,26 +35,17 @@ fn by_place<T>(runs: &[T], place: impl Fn(&T) -> Place, ok: impl Fn(&T) -> bool)
 }
 
 fn main() {
-    let quick = !std::env::args().any(|a| a == "--bench");
-    let scale: f64 = std::env::var("TRIALS_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(if quick {
-        0.02
-    } else {
-        1.0
+    let env = trials::BenchEnv::from_env().unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2);
     });
-    let n = |k: u64| ((k as f64 * scale).ceil() as u64).max(1);
-    let brain = match std::env::var_os("BRAIN_CONFIG") {
-        None => BrainConfig::default(),
-        Some(path) => BrainConfig::load(std::path::Path::new(&path)).unwrap_or_else(|e| {
-            eprintln!("BRAIN_CONFIG: {e}");
-            std::process::exit(2);
-        }),
-    };
+    let (n, brain) = (|k: u64| env.count(k), env.brain);
     let families =
         std::env::var("FAMILIES").unwrap_or_else(|_| "goto,obstacles,intercept,shoot,keeper".into());
     let wanted = |f: &str| families.split(',').any(|w| w.trim() == f);
     // Tuning runs use other seeds (`SEED_OFFSET=100000`, say), so that what is reported here
     // is not what was tuned on.
-    let o: u64 = std::env::var("SEED_OFFSET").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let o = env.seed_offset;
 
     if wanted("goto") {
         let go: Vec<_> = (0..n(500)).map(|s| trials::goto(o + s, 0, brain)).collect();

@@ -129,6 +129,47 @@ pub struct GotoOutcome {
     pub features: Features,
 }
 
+/// What a trials bench binary is asked for by its environment: `TRIALS_SCALE` (a share of the
+/// trials; 0.02 unless run with `--bench`, so that `cargo test --benches` stays quick),
+/// `SEED_OFFSET` (seeds of one's own, to tune on) and `BRAIN_CONFIG` (a brain configured as
+/// `--config` does).
+#[derive(Debug, Clone, Copy)]
+pub struct BenchEnv {
+    /// Share of each family's trials to run.
+    pub scale: f64,
+    /// Added to every seed.
+    pub seed_offset: u64,
+    /// The brain the trials run.
+    pub brain: BrainConfig,
+}
+
+impl BenchEnv {
+    /// Reads the environment and the command line.
+    ///
+    /// # Errors
+    /// `BRAIN_CONFIG` names a file that cannot be read or is not a configuration.
+    pub fn from_env() -> Result<Self, String> {
+        let quick = !std::env::args().any(|a| a == "--bench");
+        let number = |name: &str| std::env::var(name).ok().and_then(|s| s.parse::<f64>().ok());
+        let brain = match std::env::var_os("BRAIN_CONFIG") {
+            None => BrainConfig::default(),
+            Some(path) => {
+                BrainConfig::load(std::path::Path::new(&path)).map_err(|e| format!("BRAIN_CONFIG: {e}"))?
+            }
+        };
+        Ok(Self {
+            scale: number("TRIALS_SCALE").unwrap_or(if quick { 0.02 } else { 1.0 }),
+            seed_offset: std::env::var("SEED_OFFSET").ok().and_then(|s| s.parse().ok()).unwrap_or(0),
+            brain,
+        })
+    }
+
+    /// How many of a family of `k` trials to run (at least one).
+    pub fn count(&self, k: u64) -> u64 {
+        ((k as f64 * self.scale).ceil() as u64).max(1)
+    }
+}
+
 /// How long a goto trial lasts, s.
 pub const GOTO_LIMIT_S: f64 = 8.0;
 
