@@ -81,6 +81,37 @@ enum Command {
         #[command(flatten)]
         args: TournamentArgs,
     },
+    /// The real field: camera frames (a V4L2 device, or a recorded frames file replayed as fast
+    /// as it reads) → vision → brain → serial radio, one command frame per frame.
+    Match {
+        /// The camera: a V4L2 device (`/dev/video0`) or a recorded frames file.
+        #[arg(long)]
+        camera: PathBuf,
+        /// The radio's serial port.
+        #[arg(long)]
+        radio: String,
+        /// Our team's colour.
+        #[arg(long, value_enum)]
+        color: Color,
+        /// The side of our goal, as the camera sees the field (left: −x).
+        #[arg(long, value_enum)]
+        side: Side,
+        /// A brain configuration (TOML); the team colour is --color's.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// The camera's calibration (TOML, `cmunited calibrate`); default: the simulator's.
+        #[arg(long)]
+        calibration: Option<PathBuf>,
+        /// The colour calibration (TOML); default: the simulator's.
+        #[arg(long)]
+        colors: Option<PathBuf>,
+        /// Baud rate, bit/s.
+        #[arg(long, default_value_t = 115_200)]
+        baud: u32,
+        /// The team's radio link id.
+        #[arg(long, default_value_t = 0)]
+        link: u8,
+    },
     /// For a robot on the bench: through the serial radio at PORT, each robot in turn turns its
     /// wheels forward, then back, then stops (no kick unless asked); prints what came back.
     RadioTest {
@@ -171,6 +202,24 @@ struct TournamentArgs {
     config: Option<PathBuf>,
 }
 
+/// A team colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Color {
+    /// Yellow.
+    Yellow,
+    /// Blue.
+    Blue,
+}
+
+/// The side of our goal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Side {
+    /// At −x.
+    Left,
+    /// At +x.
+    Right,
+}
+
 /// What our brain sees on the simulator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum Seeing {
@@ -200,6 +249,18 @@ fn main() -> Result<()> {
         Command::RadioTest { port, robot, baud, link, speed, kick } => {
             radio_test(&port, robot, baud, link, speed, kick)
         }
+        Command::Match { camera, radio, color, side, config, calibration, colors, baud, link } => {
+            let team = FieldTeam { color, side, link };
+            field_match(
+                &camera,
+                &radio,
+                baud,
+                team,
+                config.as_deref(),
+                calibration.as_deref(),
+                colors.as_deref(),
+            )
+        }
         Command::Tournament { merge: Some(Merge::Merge { files, json, plot }), .. } => {
             play::merge(&files, json, plot.as_deref())
         }
@@ -207,6 +268,95 @@ fn main() -> Result<()> {
         Command::FitTime { trials, seed } => play::fit_time(trials, seed),
         Command::Calibrate { points, initial, out } => calibrate(&points, initial.as_deref(), out.as_deref()),
     }
+}
+
+/// Who we are on a real field.
+#[derive(Debug, Clone, Copy)]
+struct FieldTeam {
+    color: Color,
+    side: Side,
+    link: u8,
+}
+
+fn field_match(
+    camera_path: &std::path::Path,
+    radio_port: &str,
+    baud: u32,
+    team: FieldTeam,
+    config: Option<&std::path::Path>,
+    calibration: Option<&std::path::Path>,
+    colors: Option<&std::path::Path>,
+) -> Result<()> {
+    use host::{
+        BrainConfig,
+        io::{
+            camera::{FrameSource, RecordedFrames, V4l2Camera},
+            serial,
+            source::VisionSource,
+        },
+        vision::{ColorCalibration, Vision, VisionConfig, lut::SIM_CALIBRATION},
+    };
+    use proto::msg::{GameCommand, GameState, TeamColor};
+    use std::os::unix::fs::FileTypeExt;
+    let mut brain_config = match config {
+        Some(p) => BrainConfig::load(p).map_err(anyhow::Error::msg)?,
+        None => BrainConfig::default(),
+    };
+    brain_config.team = if team.color == Color::Yellow { TeamColor::Yellow } else { TeamColor::Blue };
+    let cam = match calibration {
+        Some(p) => camera::Camera::load(p).map_err(anyhow::Error::msg)?,
+        None => camera::Camera::overhead_default(),
+    };
+    let colors = match colors {
+        Some(p) => ColorCalibration::load(p).map_err(anyhow::Error::msg)?,
+        None => ColorCalibration::parse(SIM_CALIBRATION).map_err(anyhow::Error::msg)?,
+    };
+    let (width, height) = (cam.width, cam.height);
+    let vision = Vision::new(VisionConfig::default(), &colors, cam).map_err(anyhow::Error::msg)?;
+    // Every input is checked before the radio opens, so a bad one never moves a robot.
+    let device = std::fs::metadata(camera_path).map(|m| m.file_type().is_char_device()).unwrap_or(false);
+    let frames: Box<dyn FrameSource> = if device {
+        Box::new(V4l2Camera::open(camera_path, width, height)?)
+    } else {
+        Box::new(RecordedFrames::open(camera_path)?)
+    };
+    let mut source = VisionSource::new(frames, vision);
+    let mut radio = serial::SerialRadio::open(
+        serial::SerialConfig { port: radio_port.into(), baud, ..Default::default() },
+        team.link,
+    )?;
+    // Our goal on the left: we attack +x; the game state says where yellow attacks.
+    let ours = if team.side == Side::Left { 1.0 } else { -1.0 };
+    let yellow_attacks = if team.color == Color::Yellow { ours } else { -ours };
+    let game = GameState::new(GameCommand::Running, yellow_attacks);
+    let mut brain = host::Brain::new(brain_config);
+    eprintln!(
+        "match: camera {}, radio {radio_port} ({baud} bit/s), {:?} defending the {:?} goal",
+        camera_path.display(),
+        team.color,
+        team.side
+    );
+    let mut down_reported = false;
+    let stats = host::runtime::run(&mut source, &mut brain, &game, &mut radio, |_, sent| match sent {
+        Err(e) if !down_reported => {
+            eprintln!("warning: {e}");
+            down_reported = true;
+        }
+        Ok(_) => down_reported = false,
+        Err(_) => {}
+    })?;
+    let s = radio.stats();
+    println!(
+        "ticks {}, frames refused {}, ticks unsent {}; radio: frames sent {}, failures {}, reconnects {}, telemetry {}",
+        stats.ticks,
+        stats.frames_refused,
+        stats.ticks_unsent,
+        s.frames_sent,
+        s.failures,
+        s.reconnects,
+        s.telemetry_frames
+    );
+    Ok(())
 }
 
 fn radio_test(

@@ -28,13 +28,18 @@ fn turn() -> std::sync::MutexGuard<'static, ()> {
 
 /// A pty pair whose slave is reachable at `link`; the robot's side is the master.
 fn plug(link: &Path) -> TTYPort {
+    // The radio opens the slave itself: this handle goes.
+    plug_held(link).0
+}
+
+/// [`plug`], also keeping a handle of the slave, so that the pty keeps the bytes written to it
+/// after the radio closes it.
+fn plug_held(link: &Path) -> (TTYPort, TTYPort) {
     let (master, slave) = TTYPort::pair().expect("a pseudo-terminal pair");
     let name = slave.name().expect("the slave's path");
-    // The radio opens the slave itself (exclusively): this handle goes.
-    drop(slave);
     let _ = std::fs::remove_file(link);
     std::os::unix::fs::symlink(&name, link).expect("link to the slave");
-    master
+    (master, slave)
 }
 
 fn tick(i: u32) -> CommandSet {
@@ -175,22 +180,18 @@ fn a_missing_port_is_a_clear_error_at_the_start() {
     assert!(matches!(SerialRadio::open(bad, 0), Err(SerialError::Config(_))));
 }
 
-#[test]
-fn radio_test_turns_one_robots_wheels_forward_then_back_and_never_kicks() {
-    let _turn = turn();
-    let link = scratch("bench");
-    let mut master = plug(&link);
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
-        .args(["radio-test", &link.display().to_string(), "--robot", "2", "--speed", "0.1"])
+/// Runs `cmunited args`, reading the robot's side of the pty while it runs (a pty's buffered
+/// bytes are gone once its last slave closes).
+fn run_reading(master: &mut TTYPort, args: &[&str]) -> (std::process::Output, Vec<u8>) {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(args)
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("run cmunited");
-    // Read the robot's side while the test runs (1.5 s).
     let mut bytes = Vec::new();
-    let deadline = Instant::now() + Duration::from_secs(5);
+    let deadline = Instant::now() + Duration::from_secs(10);
     let mut buf = [0u8; 512];
-    let mut child = child;
     while Instant::now() < deadline {
         let exited = child.try_wait().expect("wait").is_some();
         let n = master.bytes_to_read().unwrap_or(0) as usize;
@@ -200,10 +201,21 @@ fn radio_test_turns_one_robots_wheels_forward_then_back_and_never_kicks() {
             break;
         }
         if got == 0 {
-            std::thread::sleep(Duration::from_millis(5));
+            std::thread::sleep(Duration::from_millis(1));
         }
     }
-    let out = child.wait_with_output().expect("finished");
+    (child.wait_with_output().expect("finished"), bytes)
+}
+
+#[test]
+fn radio_test_turns_one_robots_wheels_forward_then_back_and_never_kicks() {
+    let _turn = turn();
+    let link = scratch("bench");
+    let mut master = plug(&link);
+    let (out, bytes) = run_reading(
+        &mut master,
+        &["radio-test", &link.display().to_string(), "--robot", "2", "--speed", "0.1"],
+    );
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let mut decoder = proto::FrameDecoder::<64>::new();
     let mut speeds = Vec::new();
@@ -233,4 +245,80 @@ fn radio_test_names_a_missing_port() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("/dev/no-such-radio"), "{err}");
+}
+
+#[test]
+fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
+    use host::{
+        io::camera::FrameWriter,
+        vision::{OwnedFrame, PixelFormat},
+    };
+    use sim::{
+        RobotSetup, Setup, Sim, SimConfig,
+        render::{RenderConfig, Renderer},
+    };
+    let _turn = turn();
+    // 20 rendered frames of a field with our three yellow robots and the ball, recorded as a
+    // camera would.
+    let setup = Setup {
+        ball_xy: (0.3, 0.1),
+        ball_velocity: (0.0, 0.0),
+        robots: (0..3u8)
+            .map(|id| RobotSetup {
+                team: proto::msg::TeamColor::Yellow,
+                id,
+                x: -0.6 + 0.4 * f32::from(id),
+                y: -0.3,
+                heading: 0.5,
+            })
+            .collect(),
+    };
+    let mut sim = Sim::new(SimConfig::default(), &setup);
+    sim.enable_rendering(Renderer::new(RenderConfig::default(), &sim.config().field));
+    let file = scratch("match").with_file_name("frames.raw");
+    let mut w = FrameWriter::create(&file).expect("create");
+    let mut written = 0;
+    while written < 20 {
+        sim.step();
+        if let Some(f) = sim.take_rendered() {
+            let own = OwnedFrame {
+                format: PixelFormat::Yuyv,
+                width: f.width,
+                height: f.height,
+                data: f.yuyv,
+                t_capture_s: f.t_capture_s,
+            };
+            w.write(&own).expect("write");
+            written += 1;
+        }
+    }
+    w.finish().expect("flush");
+    let link = scratch("match");
+    let (mut master, _held) = plug_held(&link);
+    let (camera, radio) = (file.to_str().expect("path"), link.to_str().expect("path"));
+    let args =
+        ["match", "--camera", camera, "--radio", radio, "--color", "yellow", "--side", "left", "--link", "2"];
+    let (out, mut bytes) = run_reading(&mut master, &args);
+    bytes.extend(drain(&mut master, 0));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("ticks 20, frames refused 0, ticks unsent 0"), "{stdout}");
+    let mut decoder = proto::FrameDecoder::<64>::new();
+    let mut frames = 0;
+    decoder.feed(&bytes, |raw| {
+        let f = proto::CommandFrame::from_framed(raw, 2).expect("a valid command frame of link 2");
+        assert_eq!(f.robots.len(), 3, "a command for each of our robots seen");
+        frames += 1;
+    });
+    assert_eq!(frames, 20, "one command frame per camera frame");
+    // Bad input: a missing camera file is named, and nothing goes out on the radio.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["match", "--camera", "/no/such/frames.raw", "--radio", link.to_str().expect("path")])
+        .args(["--color", "blue", "--side", "right"])
+        .output()
+        .expect("run cmunited");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/frames.raw"));
+    let _ = std::fs::remove_file(&link);
+    let _ = std::fs::remove_file(&file);
 }

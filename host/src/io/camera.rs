@@ -55,6 +55,13 @@ pub trait FrameSource {
     fn next_frame(&mut self) -> Result<Option<OwnedFrame>, SourceError>;
 }
 
+/// A boxed source is one (a camera chosen at run time: a device or a file).
+impl<F: FrameSource + ?Sized> FrameSource for Box<F> {
+    fn next_frame(&mut self) -> Result<Option<OwnedFrame>, SourceError> {
+        (**self).next_frame()
+    }
+}
+
 /// Magic bytes opening every record of a raw frame file.
 const MAGIC: [u8; 4] = *b"CMUF";
 
