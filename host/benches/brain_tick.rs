@@ -4,6 +4,9 @@
 //! fixed-size output; on a recorded sequence of detection frames (the ball rolling through a
 //! crowd), warmed up first.
 //!
+//! Beside it, the same tick from detection frame to radio bytes: the tick, the packer and the
+//! serial radio's write to a pseudo-terminal (a thread plays the radio dongle, reading them).
+//!
 //! `cargo bench -p host --bench brain_tick`
 
 use std::hint::black_box;
@@ -59,5 +62,50 @@ fn benches(c: &mut Criterion) {
     });
 }
 
-criterion_group!(brain_tick, benches);
+fn to_radio(c: &mut Criterion) {
+    use host::io::serial::{SerialConfig, SerialRadio};
+    use serialport::SerialPort;
+    use std::io::Read;
+    let frames = frames();
+    let game = GameState::RUNNING;
+    let Ok((mut master, slave)) = serialport::TTYPort::pair() else {
+        eprintln!("no pseudo-terminal here: the detection-to-radio bench is skipped");
+        return;
+    };
+    let Some(port) = slave.name() else { return };
+    drop(slave);
+    let Ok(mut radio) = SerialRadio::open(SerialConfig { port, ..SerialConfig::default() }, 0) else {
+        eprintln!("the pty's slave would not open: the detection-to-radio bench is skipped");
+        return;
+    };
+    let _ = master.set_timeout(std::time::Duration::from_millis(50));
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let reader = {
+        let stop = stop.clone();
+        std::thread::spawn(move || {
+            let mut buf = [0u8; 4096];
+            while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                let _ = master.read(&mut buf);
+            }
+        })
+    };
+    let mut brain = Brain::new(BrainConfig::default());
+    for f in &frames {
+        brain.tick(f, &game);
+    }
+    let mut i = 0;
+    c.bench_function("detection frame to radio bytes, 5 v 5, full team, pty", |b| {
+        b.iter(|| {
+            let mut f = frames[i % frames.len()];
+            let lap = (i / frames.len()) as f64 + 1.0;
+            f.t_capture_s += lap * 10.0;
+            i += 1;
+            black_box(host::runtime::cycle(&mut brain, black_box(&f), None, &game, &mut radio).is_ok())
+        })
+    });
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let _ = reader.join();
+}
+
+criterion_group!(brain_tick, benches, to_radio);
 criterion_main!(brain_tick);
