@@ -129,7 +129,7 @@ enum Command {
         /// Wheel surface speed, m/s (at most 0.5 on the bench).
         #[arg(long, default_value_t = 0.2)]
         speed: f32,
-        /// Kick once halfway through each robot's turn, at this ball speed, m/s.
+        /// Kick once halfway through each robot's turn, at this strength (0 to 1).
         #[arg(long)]
         kick: Option<f32>,
     },
@@ -372,9 +372,9 @@ fn radio_test(
         anyhow::bail!("--speed {speed}: a bench test drives at most 0.5 m/s");
     }
     if let Some(k) = kick
-        && !(k.is_finite() && (0.0..=10.0).contains(&k))
+        && !(k.is_finite() && (0.0..=1.0).contains(&k))
     {
-        anyhow::bail!("--kick {k}: not within 0 to 10 m/s");
+        anyhow::bail!("--kick {k}: a strength within 0 to 1");
     }
     if robot.is_some_and(|r| usize::from(r) >= proto::MAX_ROBOTS) {
         anyhow::bail!("--robot: ids are 0 to {}", proto::MAX_ROBOTS - 1);

@@ -89,11 +89,12 @@ fn frames_arrive_byte_exact_and_an_unplug_loses_no_tick() {
         baud: 115_200,
         retry_first_s: 0.01,
         retry_max_s: 0.04,
+        telemetry_every: 4,
     };
     let mut radio = SerialRadio::open(config, 3).expect("open the radio");
     // What the radio should write, tick by tick: the same packer, the same sequence numbers
     // (the radio packs every tick, sent or not).
-    let mut reference = CommandPacker::new(3);
+    let mut reference = CommandPacker::new(3).with_telemetry_every(4);
     let mut expected = Vec::new();
     for i in 0..20 {
         let set = tick(i);

@@ -5,11 +5,15 @@ use proto::{
     msg::{CommandSet, MAX_COMMANDS},
 };
 
-/// Packs each tick's commands into one proto command frame, numbering the frames.
+/// Packs each tick's commands into one proto command frame, numbering the frames; when asked,
+/// every `telemetry_every`-th frame asks one of its robots, in turn, for a telemetry frame (the
+/// robots share one radio channel back, so one answers at a time).
 #[derive(Debug, Clone)]
 pub struct CommandPacker {
     team_link_id: u8,
     seq: u16,
+    telemetry_every: u16,
+    polled: u32,
 }
 
 /// One tick's bytes, and what could not be sent.
@@ -25,7 +29,12 @@ pub struct Packed {
 impl CommandPacker {
     /// A packer for the link `team_link_id`, starting at sequence number 0.
     pub fn new(team_link_id: u8) -> Self {
-        Self { team_link_id, seq: 0 }
+        Self { team_link_id, seq: 0, telemetry_every: 0, polled: 0 }
+    }
+
+    /// The same, asking for telemetry every `every`-th frame (0: never).
+    pub fn with_telemetry_every(self, every: u16) -> Self {
+        Self { telemetry_every: every, ..self }
     }
 
     /// Packs up to [`proto::MAX_ROBOTS`] commands (any more are dropped and reported).
@@ -50,6 +59,11 @@ impl CommandPacker {
             if frame.command_for(c.robot_id).is_some() || frame.robots.push(record).is_err() {
                 let _ = rejected.push(c.robot_id);
             }
+        }
+        if self.telemetry_every > 0 && self.seq % self.telemetry_every == 0 && !frame.robots.is_empty() {
+            let k = self.polled as usize % frame.robots.len();
+            frame.robots[k].flags = frame.robots[k].flags.union(CommandFlags::TELEMETRY);
+            self.polled = self.polled.wrapping_add(1);
         }
         self.seq = self.seq.wrapping_add(1);
         let mut out = [0; downlink::MAX_WIRE_LEN];
@@ -105,6 +119,28 @@ mod tests {
         assert_eq!((f.robots[1].v_left_mm_s, f.robots[1].v_right_mm_s), (i16::MAX, i16::MIN));
         assert!(f.robots[1].kicks() && f.robots[1].kick_power == 128);
         assert_eq!(decode(&p.pack(&cmds).bytes).seq, 1);
+    }
+
+    #[test]
+    fn telemetry_is_asked_of_one_robot_at_a_time_in_turn() {
+        let cmds = set(&[
+            WheelCommand::new(0, 0.1, 0.1, None),
+            WheelCommand::new(1, 0.1, 0.1, Some(0.3)),
+            WheelCommand::new(4, 0.1, 0.1, None),
+        ]);
+        let mut p = CommandPacker::new(1).with_telemetry_every(2);
+        let asked: Vec<Vec<u8>> = (0..8)
+            .map(|_| {
+                let f = decode(&p.pack(&cmds).bytes);
+                f.robots.iter().filter(|r| r.wants_telemetry()).map(|r| r.robot_id).collect()
+            })
+            .collect();
+        assert_eq!(asked, [vec![0], vec![], vec![1], vec![], vec![4], vec![], vec![0], vec![]]);
+        // The kick stays a kick.
+        assert!(decode(&CommandPacker::new(1).with_telemetry_every(1).pack(&cmds).bytes).robots[1].kicks());
+        // Off by default.
+        let mut p = CommandPacker::new(1);
+        assert!(decode(&p.pack(&cmds).bytes).robots.iter().all(|r| !r.wants_telemetry()));
     }
 
     #[test]

@@ -32,11 +32,20 @@ pub struct SerialConfig {
     pub retry_first_s: f64,
     /// … doubling at each failed try up to this, s.
     pub retry_max_s: f64,
+    /// Every this many frames one robot, in turn, is asked for telemetry (0: never): at 60
+    /// frames a second, 6 asks ten a second, each of five robots twice.
+    pub telemetry_every: u16,
 }
 
 impl Default for SerialConfig {
     fn default() -> Self {
-        Self { port: "/dev/ttyUSB0".into(), baud: 115_200, retry_first_s: 0.05, retry_max_s: 2.0 }
+        Self {
+            port: "/dev/ttyUSB0".into(),
+            baud: 115_200,
+            retry_first_s: 0.05,
+            retry_max_s: 2.0,
+            telemetry_every: 6,
+        }
     }
 }
 
@@ -111,7 +120,7 @@ impl SerialRadio {
         let first = Duration::from_secs_f64(config.retry_first_s);
         Ok(Self {
             team_link_id,
-            packer: CommandPacker::new(team_link_id),
+            packer: CommandPacker::new(team_link_id).with_telemetry_every(config.telemetry_every),
             port: Some(port),
             retry_at: Instant::now(),
             backoff: first,
@@ -222,7 +231,7 @@ impl SerialRadio {
 
 /// The bench test of `cmunited radio-test` at `t_s` s into it: each robot of `robots` in turn
 /// drives its wheels forward at `speed_m_s` for the first third of `each_s`, back for the
-/// second, and stands for the last; a kick of `kick` m/s (if any) halfway. `None` once every
+/// second, and stands for the last; a kick of strength `kick` (0..=1, if any) halfway. `None` once every
 /// robot has had its turn.
 pub fn bench_test(
     robots: &[u8],
