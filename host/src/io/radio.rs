@@ -60,7 +60,10 @@ impl CommandPacker {
                 let _ = rejected.push(c.robot_id);
             }
         }
-        if self.telemetry_every > 0 && self.seq % self.telemetry_every == 0 && !frame.robots.is_empty() {
+        if self.telemetry_every > 0
+            && self.seq.is_multiple_of(self.telemetry_every)
+            && !frame.robots.is_empty()
+        {
             let k = self.polled as usize % frame.robots.len();
             frame.robots[k].flags = frame.robots[k].flags.union(CommandFlags::TELEMETRY);
             self.polled = self.polled.wrapping_add(1);
