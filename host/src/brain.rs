@@ -36,6 +36,10 @@ pub const MAX_NOTES: usize = 16;
 pub const ADJUST_REPORT_M: f32 = 0.01;
 /// Step of the ball's predicted trajectory that interception searches, s.
 pub const TRAJECTORY_STEP_S: f64 = 0.01;
+/// A robot going for the ball keeps off teammates within this of the ball only as far as
+/// bodies touching (see `Brain::obstacles`), m: about a robot's length beyond the place behind
+/// the ball.
+pub const CONTEST_NEAR_BALL_M: f32 = 0.35;
 
 pub use crate::skills::Task;
 
@@ -530,14 +534,20 @@ impl Brain {
 
     /// Every robot but `id`, as obstacles. `contest`: the robot is going for the ball, so
     /// opponents are kept off only as far as bodies touching (and not slowed near): a ball an
-    /// opponent is at must still be won.
+    /// opponent is at must still be won; and so are teammates within [`CONTEST_NEAR_BALL_M`] of
+    /// the ball: one standing by the place behind the ball must not keep the shooter from it (a
+    /// defender covering there kept one circling for a whole match). Teammates further off are
+    /// steered round as always.
     fn obstacles(&self, id: u8, contest: bool) -> heapless::Vec<Obstacle, MAX_OBSTACLES> {
         let radius = 2.0 * self.config.robot.radius_m() + self.config.motion.obstacle_clearance_m;
         let touching = 2.0 * self.config.robot.half_size_m;
-        let ours = self.world.ours.iter().filter(|o| o.id != id).map(|o| Obstacle {
-            centre: o.position,
-            radius,
-            slow_near: true,
+        let near_ball = |p: Vec2| self.world.ball.is_some_and(|b| (b - p).length() < CONTEST_NEAR_BALL_M);
+        let ours = self.world.ours.iter().filter(|o| o.id != id).map(|o| {
+            if contest && near_ball(o.position) {
+                Obstacle { centre: o.position, radius: touching, slow_near: false }
+            } else {
+                Obstacle { centre: o.position, radius, slow_near: true }
+            }
         });
         let theirs = self.world.theirs.iter().map(|&centre| {
             if contest {

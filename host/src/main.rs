@@ -476,34 +476,70 @@ mod play {
         if pixels {
             lp = lp.with_pixel_vision(sim::render::RenderConfig::default());
         }
+        let mut log = match_log(seed)?;
         let mut printed = 0;
         while !lp.finished() {
-            lp.run_until(lp.sim.time() + 1.0);
+            let until = lp.sim.time() + 1.0;
+            while lp.sim.time() + 1e-9 < until && !lp.finished() {
+                let frames = lp.frames;
+                lp.step();
+                if lp.frames != frames {
+                    log_frame(&mut log, &lp)?;
+                }
+            }
             let s = Summary::of(&lp, 0.0);
             for e in &s.events[printed..] {
                 use host::simulation::summary::EventOut::*;
-                match e {
-                    Goal { team, t, .. } => println!(
-                        "{t:7.2} s  goal for {team}  ({} : {} yellow : blue)",
-                        s.score_yellow(),
-                        s.score_blue()
-                    ),
-                    HalfTime { t } => println!("{t:7.2} s  half time, ends changed"),
-                    FullTime { t } => println!("{t:7.2} s  full time"),
-                    FreeBall { t } => println!("{t:7.2} s  free ball (stuck)"),
-                    _ => {}
+                let line = match e {
+                    Goal { team, t, .. } => Some((
+                        *t,
+                        format!("goal for {team}  ({} : {} yellow : blue)", s.score_yellow(), s.score_blue()),
+                    )),
+                    HalfTime { t } => Some((*t, "half time, ends changed".to_string())),
+                    FullTime { t } => Some((*t, "full time".to_string())),
+                    FreeBall { t } => Some((*t, "free ball (stuck)".to_string())),
+                    _ => None,
+                };
+                if let Some((t, text)) = line {
+                    println!("{t:7.2} s  {text}");
+                    log.event(t, &text)?;
                 }
             }
             printed = s.events.len();
         }
+        let log_path = log.finish()?;
         let wall = started.elapsed().as_secs_f64();
         let [y, b] = lp.score();
         println!("final score: yellow (us) {y} : {b} blue ({opponent})");
+        println!("log: {}", log_path.display());
         println!(
             "{:.0} s of play in {wall:.2} s of wall time ({:.0}x real time)",
             lp.sim.time(),
             lp.sim.time() / wall
         );
+        Ok(())
+    }
+
+    /// A new log under `logs/` for the match of `seed` (never an existing file).
+    fn match_log(seed: u64) -> Result<host::io::log::MatchLog> {
+        let dir = Path::new("logs");
+        std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("logs/: {e}"))?;
+        let stamp =
+            std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis());
+        Ok(host::io::log::MatchLog::create(&dir.join(format!("match-seed{seed}-{stamp}.mcap")))?)
+    }
+
+    /// Logs the frame our brain has just taken: its detections, its beliefs, its commands.
+    fn log_frame(log: &mut host::io::log::MatchLog, lp: &SimLoop) -> Result<()> {
+        let t = lp.sim.time();
+        if let Some(f) = &lp.last_frame {
+            log.detections(t, f)?;
+        }
+        let w = lp.brain.world();
+        let path = w.ball_trajectory(0.5, 0.02);
+        let team = lp.brain.config().team;
+        log.scene(t, w, team, lp.attack_sign(team), path.as_ref())?;
+        log.commands(t, &lp.brain.output().commands)?;
         Ok(())
     }
 

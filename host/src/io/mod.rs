@@ -10,6 +10,7 @@
 //!   bytes a radio link carries.
 
 pub mod camera;
+pub mod log;
 pub mod radio;
 pub mod serial;
 pub mod sink;

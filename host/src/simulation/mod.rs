@@ -15,7 +15,7 @@ pub mod tournament;
 pub mod trials;
 pub mod umpire;
 
-use proto::msg::{CommandSet, GameCommand, GameState, TeamColor};
+use proto::msg::{CommandSet, DetectionFrame, GameCommand, GameState, TeamColor};
 use sim::{
     GameEvent, Opponent, OpponentTeam, Referee, RefereeConfig, Scenario, Setup, Sim, SimConfig, SimEvent,
     TaskSpec,
@@ -143,6 +143,8 @@ pub struct SimLoop {
     pub events: Vec<Event>,
     /// Camera frames the brain has taken.
     pub frames: u64,
+    /// The latest detection frame our brain took (field frame).
+    pub last_frame: Option<DetectionFrame>,
     /// Commands dropped by the packer (non-finite numbers).
     pub rejected_commands: u64,
     trace: bool,
@@ -170,6 +172,7 @@ impl SimLoop {
             arrived: Vec::new(),
             events: Vec::new(),
             frames: 0,
+            last_frame: None,
             rejected_commands: 0,
             trace: false,
         }
@@ -351,6 +354,7 @@ impl SimLoop {
                 }));
             }
             self.frames += 1;
+            self.last_frame = Some(ours);
         }
         if let Some(frame) = detections {
             let game = self.game_state();
