@@ -78,13 +78,7 @@ fn main() {
     let bursts: Vec<Vec<FrameSample>> = (0..n(200))
         .map(|k| ball_trials::play(&config, world, &ball_trials::draw_burst(&config, offset + 50_000 + k)))
         .collect();
-    let mut back: Vec<f32> = bursts
-        .iter()
-        .filter_map(|r| {
-            let hidden = r.iter().position(|s| s.hidden)?;
-            r[hidden..].iter().find(|s| !s.hidden && s.ball_in_frame).and_then(|s| s.now_error_m)
-        })
-        .collect();
+    let mut back: Vec<f32> = bursts.iter().filter_map(|r| ball_trials::first_back_error_m(r)).collect();
     println!("burst of {} missed frames across a bounce: {} runs", ball_trials::BURST_FRAMES, bursts.len());
     println!("  error at the first frame back: {}", mm(&mut back));
 

@@ -42,6 +42,14 @@ fn frames() -> Vec<DetectionFrame> {
         .collect()
 }
 
+/// Frame `i` of the sequence played over and over, its time moved on by each lap so that the
+/// filters keep running.
+fn lap(frames: &[DetectionFrame], i: usize) -> DetectionFrame {
+    let mut f = frames[i % frames.len()];
+    f.t_capture_s += ((i / frames.len()) as f64 + 1.0) * 10.0;
+    f
+}
+
 fn benches(c: &mut Criterion) {
     let frames = frames();
     let game = GameState::RUNNING;
@@ -52,10 +60,7 @@ fn benches(c: &mut Criterion) {
     let mut i = 0;
     c.bench_function("brain tick, 5 v 5, full team", |b| {
         b.iter(|| {
-            // The frames again, with their times moved on so that the filters keep running.
-            let mut f = frames[i % frames.len()];
-            let lap = (i / frames.len()) as f64 + 1.0;
-            f.t_capture_s += lap * 10.0;
+            let f = lap(&frames, i);
             i += 1;
             black_box(brain.tick(black_box(&f), &game).commands.count)
         })
@@ -96,9 +101,7 @@ fn to_radio(c: &mut Criterion) {
     let mut i = 0;
     c.bench_function("detection frame to radio bytes, 5 v 5, full team, pty", |b| {
         b.iter(|| {
-            let mut f = frames[i % frames.len()];
-            let lap = (i / frames.len()) as f64 + 1.0;
-            f.t_capture_s += lap * 10.0;
+            let f = lap(&frames, i);
             i += 1;
             black_box(host::runtime::cycle(&mut brain, black_box(&f), None, &game, &mut radio).is_ok())
         })

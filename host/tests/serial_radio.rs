@@ -250,10 +250,7 @@ fn radio_test_names_a_missing_port() {
 
 #[test]
 fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
-    use host::{
-        io::camera::FrameWriter,
-        vision::{OwnedFrame, PixelFormat},
-    };
+    use host::io::camera::{FrameSource, FrameWriter};
     use sim::{
         RobotSetup, Setup, Sim, SimConfig,
         render::{RenderConfig, Renderer},
@@ -281,14 +278,8 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
     let mut written = 0;
     while written < 20 {
         sim.step();
-        if let Some(f) = sim.take_rendered() {
-            let own = OwnedFrame {
-                format: PixelFormat::Yuyv,
-                width: f.width,
-                height: f.height,
-                data: f.yuyv,
-                t_capture_s: f.t_capture_s,
-            };
+        // The simulator is a frame source of its own (its rendered frames).
+        if let Some(own) = FrameSource::next_frame(&mut sim).expect("a rendered frame") {
             w.write(&own).expect("write");
             written += 1;
         }

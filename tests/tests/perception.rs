@@ -139,8 +139,7 @@ fn ball_filter_over_the_whole_field_through_wall_bounces() {
     let bursts: Vec<f32> = (0..40)
         .filter_map(|k| {
             let r = ball_trials::play(&config, world, &ball_trials::draw_burst(&config, 50_000 + k));
-            let hidden = r.iter().position(|s| s.hidden)?;
-            r[hidden..].iter().find(|s| !s.hidden && s.ball_in_frame).and_then(|s| s.now_error_m)
+            ball_trials::first_back_error_m(&r)
         })
         .collect();
     let burst_med = quantile(&mut bursts.clone(), 0.5);

@@ -415,8 +415,8 @@ pub fn rebound(
             best = Some((t, n, at, post));
         }
     };
-    // Straight walls: (normal axis 0 for x, the centre's limit |q| <= lim, and whether the
-    // crossing point lies on the wall).
+    // A straight wall the centre's coordinate `q` (moving at `vq`) has gone past, its limit
+    // |q| <= lim: how long ago it crossed, along its way back.
     let back =
         |q: f32, vq: f32, lim: f32| (q.abs() > lim && q * vq > 0.0).then(|| (q.abs() - lim) / vq.abs());
     if let Some(t) = back(p.y, v.y, hw - r) {

@@ -123,6 +123,13 @@ fn first_contact(config: &SimConfig, run: &BallRun) -> Option<f64> {
     None
 }
 
+/// The error at the first frame that carries the ball after a run's hidden window (`None`
+/// when the run hid nothing or the brain did not see the ball then).
+pub fn first_back_error_m(run: &[FrameSample]) -> Option<f32> {
+    let hidden = run.iter().position(|s| s.hidden)?;
+    run[hidden..].iter().find(|s| !s.hidden && s.ball_in_frame).and_then(|s| s.now_error_m)
+}
+
 /// One camera frame's errors.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameSample {
