@@ -14,6 +14,7 @@ pub mod control;
 pub mod filter;
 pub mod geom;
 pub mod io;
+pub mod replay;
 pub mod runtime;
 #[cfg(feature = "sim")]
 pub mod simulation;

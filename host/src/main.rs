@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
 #[derive(Debug, Parser)]
@@ -82,35 +82,16 @@ enum Command {
         args: TournamentArgs,
     },
     /// The real field: camera frames (a V4L2 device, or a recorded frames file replayed as fast
-    /// as it reads) → vision → brain → serial radio, one command frame per frame.
-    Match {
-        /// The camera: a V4L2 device (`/dev/video0`) or a recorded frames file.
-        #[arg(long)]
-        camera: PathBuf,
-        /// The radio's serial port.
-        #[arg(long)]
-        radio: String,
-        /// Our team's colour.
-        #[arg(long, value_enum)]
-        color: Color,
-        /// The side of our goal, as the camera sees the field (left: −x).
-        #[arg(long, value_enum)]
-        side: Side,
-        /// A brain configuration (TOML); the team colour is --color's.
-        #[arg(long)]
-        config: Option<PathBuf>,
-        /// The camera's calibration (TOML, `cmunited calibrate`); default: the simulator's.
-        #[arg(long)]
-        calibration: Option<PathBuf>,
-        /// The colour calibration (TOML); default: the simulator's.
-        #[arg(long)]
-        colors: Option<PathBuf>,
-        /// Baud rate, bit/s.
-        #[arg(long, default_value_t = 115_200)]
-        baud: u32,
-        /// The team's radio link id.
-        #[arg(long, default_value_t = 0)]
-        link: u8,
+    /// as it reads) → vision → brain → serial radio, one command frame per frame, the match
+    /// logged; Ctrl-C ends it after the tick in hand, the log closed whole.
+    Match(MatchArgs),
+    /// Run the brain again on a match log's inputs and report the first tick whose commands
+    /// differ from the logged ones (none, for a log of this build: the brain is deterministic).
+    /// Exits as `cmp` does: 0 no difference, 1 a difference, 2 trouble (not a match log,
+    /// unreadable, or cut short: its whole ticks are replayed first).
+    Replay {
+        /// The log (`.mcap`, from `play` or `match`).
+        log: PathBuf,
     },
     /// For a robot on the bench: through the serial radio at PORT, each robot in turn turns its
     /// wheels forward, then back, then stops (no kick unless asked); prints what came back.
@@ -140,6 +121,42 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
     },
+}
+
+/// `match`.
+#[derive(Debug, clap::Args)]
+struct MatchArgs {
+    /// The camera: a V4L2 device (`/dev/video0`) or a recorded frames file.
+    #[arg(long)]
+    camera: PathBuf,
+    /// The radio's serial port.
+    #[arg(long)]
+    radio: String,
+    /// Our team's colour.
+    #[arg(long, value_enum)]
+    color: Color,
+    /// The side of our goal, as the camera sees the field (left: −x).
+    #[arg(long, value_enum)]
+    side: Side,
+    /// A brain configuration (TOML); the team colour is --color's.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// The camera's calibration (TOML, `cmunited calibrate`); default: the simulator's.
+    #[arg(long)]
+    calibration: Option<PathBuf>,
+    /// The colour calibration (TOML); default: the simulator's.
+    #[arg(long)]
+    colors: Option<PathBuf>,
+    /// Baud rate, bit/s.
+    #[arg(long, default_value_t = 115_200)]
+    baud: u32,
+    /// The team's radio link id.
+    #[arg(long, default_value_t = 0)]
+    link: u8,
+    /// The match log to write (never over an existing file); default
+    /// `logs/match-<unix ms>.mcap`.
+    #[arg(long)]
+    log: Option<PathBuf>,
 }
 
 /// `tournament merge`.
@@ -249,18 +266,11 @@ fn main() -> Result<()> {
         Command::RadioTest { port, robot, baud, link, speed, kick } => {
             radio_test(&port, robot, baud, link, speed, kick)
         }
-        Command::Match { camera, radio, color, side, config, calibration, colors, baud, link } => {
-            let team = FieldTeam { color, side, link };
-            field_match(
-                &camera,
-                &radio,
-                baud,
-                team,
-                config.as_deref(),
-                calibration.as_deref(),
-                colors.as_deref(),
-            )
-        }
+        Command::Match(args) => field_match(&args),
+        Command::Replay { log } => replay(&log).or_else(|e| {
+            eprintln!("Error: {e:#}");
+            std::process::exit(2)
+        }),
         Command::Tournament { merge: Some(Merge::Merge { files, json, plot }), .. } => {
             play::merge(&files, json, plot.as_deref())
         }
@@ -270,23 +280,61 @@ fn main() -> Result<()> {
     }
 }
 
-/// Who we are on a real field.
-#[derive(Debug, Clone, Copy)]
-struct FieldTeam {
-    color: Color,
-    side: Side,
-    link: u8,
+/// A new log's path under `logs/` (created if need be): `logs/<what>-<unix ms>.mcap`.
+fn new_log_path(what: &str) -> Result<PathBuf> {
+    let dir = std::path::Path::new("logs");
+    std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("logs/: {e}"))?;
+    let stamp =
+        std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis());
+    Ok(dir.join(format!("{what}-{stamp}.mcap")))
 }
 
-fn field_match(
-    camera_path: &std::path::Path,
-    radio_port: &str,
-    baud: u32,
-    team: FieldTeam,
-    config: Option<&std::path::Path>,
-    calibration: Option<&std::path::Path>,
-    colors: Option<&std::path::Path>,
-) -> Result<()> {
+/// `replay`: exits 1 on a difference, 2 on a log cut short (the caller exits 2 on an error).
+fn replay(path: &std::path::Path) -> Result<()> {
+    use host::io::log::LoggedMatch;
+    let log = LoggedMatch::read(path)?;
+    let bar = indicatif::ProgressBar::new(log.ticks.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks, {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let report = host::replay::replay(&log, |i| {
+        if i % 256 == 0 {
+            bar.set_position(i as u64);
+        }
+    });
+    bar.finish_and_clear();
+    let written =
+        if log.version.is_empty() { String::new() } else { format!(", written by host {}", log.version) };
+    println!("{}: {} ticks{written}", path.display(), log.ticks.len());
+    if let Some(d) = report.first_difference {
+        println!("first difference at tick {} (t = {:.3} s):", d.tick, d.t_s);
+        for (name, set) in [("logged", &d.logged), ("replayed", &d.replayed)] {
+            let commands: Vec<String> = set
+                .commands()
+                .iter()
+                .map(|c| {
+                    let kick = c.kick().map_or(String::new(), |k| format!(" kick {k}"));
+                    format!("{}: {} {}{kick}", c.robot_id, c.left_m_s, c.right_m_s)
+                })
+                .collect();
+            println!("  {name:8} t {} s: {}", set.t_s, commands.join(", "));
+        }
+        std::process::exit(1);
+    }
+    println!("replayed {} ticks: no difference", report.ticks);
+    if let Some(why) = &log.cut_short {
+        eprintln!(
+            "error: {}: cut short ({why}); the {} whole ticks before replayed",
+            path.display(),
+            report.ticks
+        );
+        std::process::exit(2);
+    }
+    Ok(())
+}
+
+fn field_match(a: &MatchArgs) -> Result<()> {
     use host::{
         BrainConfig,
         io::{
@@ -298,53 +346,96 @@ fn field_match(
     };
     use proto::msg::{GameCommand, GameState, TeamColor};
     use std::os::unix::fs::FileTypeExt;
-    let mut brain_config = match config {
+    let mut brain_config = match &a.config {
         Some(p) => BrainConfig::load(p).map_err(anyhow::Error::msg)?,
         None => BrainConfig::default(),
     };
-    brain_config.team = if team.color == Color::Yellow { TeamColor::Yellow } else { TeamColor::Blue };
-    let cam = match calibration {
+    brain_config.team = if a.color == Color::Yellow { TeamColor::Yellow } else { TeamColor::Blue };
+    let cam = match &a.calibration {
         Some(p) => camera::Camera::load(p).map_err(anyhow::Error::msg)?,
         None => camera::Camera::overhead_default(),
     };
-    let colors = match colors {
+    let colors = match &a.colors {
         Some(p) => ColorCalibration::load(p).map_err(anyhow::Error::msg)?,
         None => ColorCalibration::parse(SIM_CALIBRATION).map_err(anyhow::Error::msg)?,
     };
     let (width, height) = (cam.width, cam.height);
     let vision = Vision::new(VisionConfig::default(), &colors, cam).map_err(anyhow::Error::msg)?;
     // Every input is checked before the radio opens, so a bad one never moves a robot.
-    let device = std::fs::metadata(camera_path).map(|m| m.file_type().is_char_device()).unwrap_or(false);
+    let device = std::fs::metadata(&a.camera).map(|m| m.file_type().is_char_device()).unwrap_or(false);
     let frames: Box<dyn FrameSource> = if device {
-        Box::new(V4l2Camera::open(camera_path, width, height)?)
+        Box::new(V4l2Camera::open(&a.camera, width, height)?)
     } else {
-        Box::new(RecordedFrames::open(camera_path)?)
+        Box::new(RecordedFrames::open(&a.camera)?)
     };
     let mut source = VisionSource::new(frames, vision);
-    let mut radio = serial::SerialRadio::open(
-        serial::SerialConfig { port: radio_port.into(), baud, ..Default::default() },
-        team.link,
-    )?;
+    let log_path = match &a.log {
+        Some(p) => p.clone(),
+        None => new_log_path("match")?,
+    };
+    let mut log = host::io::log::MatchLog::create(&log_path, &brain_config)?;
+    let radio = serial::SerialRadio::open(
+        serial::SerialConfig { port: a.radio.clone(), baud: a.baud, ..Default::default() },
+        a.link,
+    );
+    let mut radio = match radio {
+        Ok(r) => r,
+        Err(e) => {
+            // Nothing played: the log just made goes again.
+            drop(log);
+            let _ = std::fs::remove_file(&log_path);
+            return Err(e.into());
+        }
+    };
     // Our goal on the left: we attack +x; the game state says where yellow attacks.
-    let ours = if team.side == Side::Left { 1.0 } else { -1.0 };
-    let yellow_attacks = if team.color == Color::Yellow { ours } else { -ours };
+    let ours = if a.side == Side::Left { 1.0 } else { -1.0 };
+    let yellow_attacks = if a.color == Color::Yellow { ours } else { -ours };
     let game = GameState::new(GameCommand::Running, yellow_attacks);
     let mut brain = host::Brain::new(brain_config);
+    // Ctrl-C (or SIGTERM) ends the loop after the tick in hand, so the log is closed whole.
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
+        .context("cannot watch for Ctrl-C")?;
     eprintln!(
-        "match: camera {}, radio {radio_port} ({baud} bit/s), {:?} defending the {:?} goal",
-        camera_path.display(),
-        team.color,
-        team.side
+        "match: camera {}, radio {} ({} bit/s), {:?} defending the {:?} goal; log {}",
+        a.camera.display(),
+        a.radio,
+        a.baud,
+        a.color,
+        a.side,
+        log_path.display()
     );
     let mut down_reported = false;
-    let stats = host::runtime::run(&mut source, &mut brain, &game, &mut radio, |_, sent| match sent {
-        Err(e) if !down_reported => {
-            eprintln!("warning: {e}");
-            down_reported = true;
+    let mut log_error = None;
+    let ran = host::runtime::run(&mut source, &mut brain, &game, &mut radio, |input, brain, sent| {
+        match sent {
+            Err(e) if !down_reported => {
+                eprintln!("warning: {e}");
+                down_reported = true;
+            }
+            Ok(_) => down_reported = false,
+            Err(_) => {}
         }
-        Ok(_) => down_reported = false,
-        Err(_) => {}
-    })?;
+        // The log is the brain's input, written after the tick (the radio first).
+        if log_error.is_none()
+            && let Err(e) = log.tick(input, brain)
+        {
+            log_error = Some(e);
+        }
+        if stop.load(std::sync::atomic::Ordering::Relaxed) {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
+    });
+    // The log is closed whole however the loop ended.
+    let closed = log.finish();
+    if let Some(e) = log_error {
+        eprintln!("warning: the log stopped early: {e}");
+    }
+    println!("log: {}", closed?.display());
+    let stats = ran?;
     let s = radio.stats();
     println!(
         "ticks {}, frames refused {}, ticks unsent {}; radio: frames sent {}, failures {}, reconnects {}, telemetry {}",
@@ -476,15 +567,20 @@ mod play {
         if pixels {
             lp = lp.with_pixel_vision(sim::render::RenderConfig::default());
         }
-        let mut log = match_log(seed)?;
+        let mut log = host::io::log::MatchLog::create(
+            &super::new_log_path(&format!("match-seed{seed}"))?,
+            lp.brain.config(),
+        )?;
         let mut printed = 0;
         while !lp.finished() {
             let until = lp.sim.time() + 1.0;
             while lp.sim.time() + 1e-9 < until && !lp.finished() {
                 let frames = lp.frames;
                 lp.step();
-                if lp.frames != frames {
-                    log_frame(&mut log, &lp)?;
+                if lp.frames != frames
+                    && let Some(input) = &lp.last_input
+                {
+                    log.tick(input, &lp.brain)?;
                 }
             }
             let s = Summary::of(&lp, 0.0);
@@ -517,29 +613,6 @@ mod play {
             lp.sim.time(),
             lp.sim.time() / wall
         );
-        Ok(())
-    }
-
-    /// A new log under `logs/` for the match of `seed` (never an existing file).
-    fn match_log(seed: u64) -> Result<host::io::log::MatchLog> {
-        let dir = Path::new("logs");
-        std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("logs/: {e}"))?;
-        let stamp =
-            std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis());
-        Ok(host::io::log::MatchLog::create(&dir.join(format!("match-seed{seed}-{stamp}.mcap")))?)
-    }
-
-    /// Logs the frame our brain has just taken: its detections, its beliefs, its commands.
-    fn log_frame(log: &mut host::io::log::MatchLog, lp: &SimLoop) -> Result<()> {
-        let t = lp.sim.time();
-        if let Some(f) = &lp.last_frame {
-            log.detections(t, f)?;
-        }
-        let w = lp.brain.world();
-        let path = w.ball_trajectory(0.5, 0.02);
-        let team = lp.brain.config().team;
-        log.scene(t, w, team, lp.attack_sign(team), path.as_ref())?;
-        log.commands(t, &lp.brain.output().commands)?;
         Ok(())
     }
 

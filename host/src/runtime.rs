@@ -4,6 +4,8 @@
 //! step); [`run`] pulls frames from a [`DetectionSource`] until it has no more. The brain stays
 //! pure: the loop does the I/O around it.
 
+use std::ops::ControlFlow;
+
 use proto::msg::{DetectionFrame, GameState};
 
 use crate::{
@@ -24,6 +26,25 @@ pub enum LoopError {
     /// The command sink failed.
     #[error(transparent)]
     Sink(#[from] SinkError),
+}
+
+/// Everything one tick of the brain takes in. The brain is a pure function of its configuration
+/// and the sequence of these: a log of them replays it exactly ([`crate::replay`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TickInput {
+    /// The detections (field frame).
+    pub frame: DetectionFrame,
+    /// When the frame reached the brain, s, on the frames' clock (`None`: the loop cannot say).
+    pub received_s: Option<f64>,
+    /// The game as the referee has it.
+    pub game: GameState,
+}
+
+impl TickInput {
+    /// The time of the tick, s: the frame's arrival, or its capture when that is unknown.
+    pub fn t_s(&self) -> f64 {
+        self.received_s.unwrap_or(self.frame.t_capture_s)
+    }
 }
 
 /// One turn: the brain ticks on `frame`, which reached it at `received_s` (s, the frames'
@@ -56,8 +77,9 @@ pub struct RunStats {
 }
 
 /// Runs `brain` on every frame of `source` under `game`, its commands into `sink`, until the
-/// source has no more frames; `each` sees every tick's output and what the sink did with it (its
-/// report, or the link error). A frame the source cannot make into detections
+/// source has no more frames; `each` sees every tick's input, the brain that has just ticked on
+/// it (its output in [`Brain::output`]) and what the sink did with the commands (its report, or the link error), and stops the loop by returning
+/// [`ControlFlow::Break`] (an operator's Ctrl-C). A frame the source cannot make into detections
 /// ([`SourceError::Frame`]) is skipped and counted, as is a tick the sink's link could not
 /// carry ([`SinkError::Link`]: a radio unplugged, which it retries): the brain runs on. Any
 /// other failure of the source stops the loop.
@@ -69,7 +91,7 @@ pub fn run<S, K>(
     brain: &mut Brain,
     game: &GameState,
     sink: &mut K,
-    mut each: impl FnMut(&TickOutput, Result<&SinkReport, &SinkError>),
+    mut each: impl FnMut(&TickInput, &Brain, Result<&SinkReport, &SinkError>) -> ControlFlow<()>,
 ) -> Result<RunStats, LoopError>
 where
     S: DetectionSource + ?Sized,
@@ -87,12 +109,16 @@ where
             Err(e) => return Err(e.into()),
         };
         stats.ticks += 1;
-        match cycle(brain, &frame, None, game, sink) {
-            Ok((out, report)) => each(out, Ok(&report)),
+        let input = TickInput { frame, received_s: None, game: *game };
+        let flow = match cycle(brain, &frame, None, game, sink) {
+            Ok((_, report)) => each(&input, brain, Ok(&report)),
             Err(e @ SinkError::Link { .. }) => {
                 stats.ticks_unsent += 1;
-                each(brain.output(), Err(&e));
+                each(&input, brain, Err(&e))
             }
+        };
+        if flow.is_break() {
+            return Ok(stats);
         }
     }
 }

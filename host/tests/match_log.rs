@@ -1,11 +1,14 @@
 //! Match logs in MCAP: a played match's log reads back with the mcap crate's reader, with its
-//! channels, schemas and a scene per camera frame; a log is never written over.
+//! channels, schemas and a scene per camera frame; a log is never written over; a log replays
+//! with no difference, and a changed brain or input is caught at its first tick; a log cut
+//! short still reads up to its last whole chunk; a foreign file is refused, named.
 
 use std::collections::BTreeMap;
 
 use host::{
     BrainConfig,
-    io::log::{LogError, MatchLog, topics},
+    io::log::{LogError, LoggedMatch, MatchLog, topics},
+    replay::replay,
     simulation::{SimLoop, demo},
 };
 use sim::{Opponent, SimConfig};
@@ -16,15 +19,15 @@ fn scratch(name: &str) -> std::path::PathBuf {
     p
 }
 
-#[test]
-fn a_logged_match_reads_back_with_a_scene_per_frame() {
-    let path = scratch("match");
-    let rules = sim::RefereeConfig { half_duration_s: 3.0, ..demo::match_rules() };
+/// Plays a match of two halves of `half_s` against `chaser`, logging every tick of our brain
+/// into `path`; returns the number of ticks and the game states' changes.
+fn play_logged(path: &std::path::Path, half_s: f64) -> (usize, usize) {
+    let rules = sim::RefereeConfig { half_duration_s: half_s, ..demo::match_rules() };
     let mut lp = SimLoop::new(SimConfig::default(), &demo::match_setup(5), BrainConfig::default())
         .with_opponent(Opponent::from_name("chaser").expect("chaser"))
         .with_referee(rules);
-    let mut log = MatchLog::create(&path).expect("create");
-    let mut frames = 0;
+    let mut log = MatchLog::create(path, lp.brain.config()).expect("create");
+    let (mut frames, mut games, mut last) = (0, 0, None);
     while !lp.finished() {
         let before = lp.frames;
         lp.step();
@@ -32,16 +35,20 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
             continue;
         }
         frames += 1;
-        let t = lp.sim.time();
-        log.detections(t, &lp.last_frame.expect("the frame the brain took")).expect("detections");
-        let team = lp.brain.config().team;
-        let path = lp.brain.world().ball_trajectory(0.5, 0.02);
-        log.scene(t, lp.brain.world(), team, lp.attack_sign(team), path.as_ref()).expect("scene");
-        log.commands(t, &lp.brain.output().commands).expect("commands");
+        let input = lp.last_input.expect("the input the brain took");
+        games += usize::from(last != Some(input.game));
+        last = Some(input.game);
+        log.tick(&input, &lp.brain).expect("tick");
     }
     log.event(lp.sim.time(), "full time").expect("event");
-    let written = log.finish().expect("finish");
-    assert_eq!(written, path);
+    assert_eq!(log.finish().expect("finish"), path);
+    (frames, games)
+}
+
+#[test]
+fn a_logged_match_reads_back_with_a_scene_per_frame() {
+    let path = scratch("match");
+    let (frames, games) = play_logged(&path, 3.0);
 
     let bytes = std::fs::read(&path).expect("read");
     let summary = mcap::Summary::read(&bytes).expect("a summary").expect("present");
@@ -54,6 +61,7 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
     assert_eq!(names.get(topics::EVENTS).map(String::as_str), Some("foxglove.Log"));
     assert_eq!(names.get(topics::DETECTIONS).map(String::as_str), Some("cmunited.DetectionFrame"));
     assert_eq!(names.get(topics::COMMANDS).map(String::as_str), Some("cmunited.CommandSet"));
+    assert_eq!(names.get(topics::GAME).map(String::as_str), Some("cmunited.GameState"));
     let mut count: BTreeMap<String, usize> = BTreeMap::new();
     let mut balls = 0;
     for m in mcap::MessageStream::new(&bytes).expect("messages") {
@@ -77,12 +85,15 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
     assert_eq!(count.get(topics::DETECTIONS), Some(&frames));
     assert_eq!(count.get(topics::COMMANDS), Some(&frames));
     assert_eq!(count.get(topics::EVENTS), Some(&1));
+    // The game changes at half time at least (the ends change).
+    assert!(games >= 2, "{games} game states");
+    assert_eq!(count.get(topics::GAME), Some(&games));
     assert!(balls > frames * 9 / 10, "the ball in {balls} of {frames} scenes");
     let stats = summary.stats.expect("statistics");
-    assert_eq!(stats.message_count, 3 * frames as u64 + 1);
+    assert_eq!(stats.message_count, 3 * frames as u64 + games as u64 + 1);
 
     // Never written over: the same path again is refused, the log unchanged.
-    match MatchLog::create(&path) {
+    match MatchLog::create(&path, &BrainConfig::default()) {
         Err(e @ LogError::Exists(_)) => assert!(e.to_string().contains("not written over"), "{e}"),
         other => panic!("{other:?}"),
     }
@@ -110,5 +121,109 @@ fn play_writes_its_log_under_logs_and_prints_the_path() {
         summary.stats.expect("stats").message_count > 3 * 200,
         "4 s of play at 60 Hz, three messages a frame"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_logged_match_replays_with_no_difference_and_a_change_is_caught_where_it_starts() {
+    let path = scratch("replay");
+    let (frames, _) = play_logged(&path, 4.0);
+    let log = LoggedMatch::read(&path).expect("the log reads back");
+    assert_eq!(log.cut_short, None);
+    assert_eq!(log.ticks.len(), frames);
+    assert_eq!(log.version, env!("CARGO_PKG_VERSION"));
+    // The configuration is the one the loop's brain played with (the simulator's field in it).
+    let played = SimLoop::new(SimConfig::default(), &demo::match_setup(5), BrainConfig::default());
+    assert_eq!(log.brain, *played.brain.config());
+    let report = replay(&log, |_| {});
+    assert_eq!(report.first_difference, None, "a log of this build replays exactly");
+    assert_eq!(report.ticks, frames);
+    // Kicks and moving robots were in it (a replay of a match where nothing happens proves little).
+    let kicks = log.ticks.iter().filter(|t| t.commands.commands().iter().any(|c| c.kick().is_some())).count();
+    assert!(kicks > 0, "no kick in {frames} ticks");
+
+    // A brain configured otherwise parts from the log, from the first tick it moves a robot.
+    let mut slower = log.clone();
+    slower.brain.motion.max_speed_m_s *= 0.9;
+    let d = replay(&slower, |_| {}).first_difference.expect("a slower brain differs");
+    assert!(d.tick < 30, "first difference at tick {}", d.tick);
+
+    // One detection moved by 2 cm (within the filter's gate: a 20 cm jump is dropped as an
+    // outlier and changes nothing): caught at that very tick, not before.
+    let mut moved = log.clone();
+    let k = frames / 4;
+    let f = &mut moved.ticks[k].input.frame;
+    assert!(f.ball().is_some(), "the ball seen at tick {k}");
+    f.ball.x_m += 0.02;
+    let d = replay(&moved, |_| {}).first_difference.expect("a moved ball differs");
+    assert_eq!(d.tick, k);
+    assert_ne!(d.logged, d.replayed);
+    let _ = std::fs::remove_file(&path);
+}
+
+#[test]
+fn a_log_cut_short_reads_up_to_its_last_whole_chunk_and_a_foreign_file_is_refused() {
+    let path = scratch("cut");
+    let (frames, _) = play_logged(&path, 10.0);
+    let bytes = std::fs::read(&path).expect("read");
+    // A crash: the file ends two thirds of the way in, mid-chunk.
+    let cut = &bytes[..bytes.len() * 2 / 3];
+    let log = LoggedMatch::parse(&path, cut).expect("a log cut short still reads");
+    let why = log.cut_short.clone().expect("said to be cut short");
+    assert!(
+        log.ticks.len() > frames / 3 && log.ticks.len() < frames,
+        "{} of {frames} ticks ({why})",
+        log.ticks.len()
+    );
+    assert_eq!(replay(&log, |_| {}).first_difference, None, "its whole ticks replay");
+
+    // Not a log: named as such, for a text file, an MCAP file of someone else's, a missing file.
+    let named = |r: Result<LoggedMatch, LogError>, what: &str| match r {
+        Err(e) => assert!(e.to_string().contains(what), "{e}"),
+        Ok(_) => panic!("{what}: accepted"),
+    };
+    named(LoggedMatch::parse(&path, b"t_s,x,y\n0,1,2\n"), "no MCAP magic");
+    let mut other = Vec::new();
+    {
+        let mut w = mcap::WriteOptions::new().create(std::io::Cursor::new(&mut other)).expect("writer");
+        w.finish().expect("finish");
+    }
+    named(LoggedMatch::parse(&path, &other), "no `brain` metadata");
+    named(LoggedMatch::read(&scratch("missing")), "No such file");
+    let _ = std::fs::remove_file(&path);
+}
+
+#[test]
+fn replay_reports_on_the_command_line() {
+    let dir = std::env::temp_dir().join(format!("cmunited-replay-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch");
+    let log = dir.join("m.mcap");
+    play_logged(&log, 2.0);
+    let run = |file: &std::path::Path| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+            .arg("replay")
+            .arg(file)
+            .output()
+            .expect("run cmunited");
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr),
+        )
+    };
+    let (code, text) = run(&log);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(text.contains("no difference"), "{text}");
+    let bytes = std::fs::read(&log).expect("read");
+    let cut = dir.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).expect("write");
+    let (code, text) = run(&cut);
+    assert_eq!(code, Some(2), "{text}");
+    assert!(text.contains("cut short"), "{text}");
+    let foreign = dir.join("foreign.mcap");
+    std::fs::write(&foreign, "not a log").expect("write");
+    let (code, text) = run(&foreign);
+    assert_eq!(code, Some(2), "{text}");
+    assert!(text.contains("not a match log"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);
 }

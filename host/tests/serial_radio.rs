@@ -248,16 +248,13 @@ fn radio_test_names_a_missing_port() {
     assert!(err.contains("/dev/no-such-radio"), "{err}");
 }
 
-#[test]
-fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
-    use host::io::camera::{FrameSource, FrameWriter};
+/// `n` rendered camera frames of a field with our three yellow robots and the ball.
+fn rendered_frames(n: usize) -> Vec<host::vision::OwnedFrame> {
+    use host::io::camera::FrameSource;
     use sim::{
         RobotSetup, Setup, Sim, SimConfig,
         render::{RenderConfig, Renderer},
     };
-    let _turn = turn();
-    // 20 rendered frames of a field with our three yellow robots and the ball, recorded as a
-    // camera would.
     let setup = Setup {
         ball_xy: (0.3, 0.1),
         ball_velocity: (0.0, 0.0),
@@ -273,28 +270,59 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
     };
     let mut sim = Sim::new(SimConfig::default(), &setup);
     sim.enable_rendering(Renderer::new(RenderConfig::default(), &sim.config().field));
-    let file = scratch("match").with_file_name("frames.raw");
-    let mut w = FrameWriter::create(&file).expect("create");
-    let mut written = 0;
-    while written < 20 {
+    let mut frames = Vec::new();
+    while frames.len() < n {
         sim.step();
         // The simulator is a frame source of its own (its rendered frames).
         if let Some(own) = FrameSource::next_frame(&mut sim).expect("a rendered frame") {
-            w.write(&own).expect("write");
-            written += 1;
+            frames.push(own);
         }
+    }
+    frames
+}
+
+#[test]
+fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
+    use host::io::{camera::FrameWriter, log::LoggedMatch};
+    let _turn = turn();
+    // 20 rendered frames, recorded as a camera would.
+    let file = scratch("match").with_file_name("frames.raw");
+    let mut w = FrameWriter::create(&file).expect("create");
+    for f in rendered_frames(20) {
+        w.write(&f).expect("write");
     }
     w.finish().expect("flush");
     let link = scratch("match");
+    let log = link.with_file_name("match.mcap");
+    let _ = std::fs::remove_file(&log);
     let (mut master, _held) = plug_held(&link);
     let (camera, radio) = (file.to_str().expect("path"), link.to_str().expect("path"));
-    let args =
-        ["match", "--camera", camera, "--radio", radio, "--color", "yellow", "--side", "left", "--link", "2"];
+    let args = [
+        "match",
+        "--camera",
+        camera,
+        "--radio",
+        radio,
+        "--color",
+        "yellow",
+        "--side",
+        "left",
+        "--link",
+        "2",
+        "--log",
+        log.to_str().expect("path"),
+    ];
     let (out, mut bytes) = run_reading(&mut master, &args);
     bytes.extend(drain(&mut master, 0));
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("ticks 20, frames refused 0, ticks unsent 0"), "{stdout}");
+    // The match's log: every tick, whole, and it replays with no difference.
+    assert!(stdout.contains(&format!("log: {}", log.display())), "{stdout}");
+    let logged = LoggedMatch::read(&log).expect("the match's log");
+    assert_eq!((logged.ticks.len(), logged.cut_short.as_deref()), (20, None));
+    assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
+    let _ = std::fs::remove_file(&log);
     let mut decoder = proto::FrameDecoder::<64>::new();
     let mut frames = 0;
     decoder.feed(&bytes, |raw| {
@@ -311,6 +339,95 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
         .expect("run cmunited");
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/frames.raw"));
+    // A missing serial port is named, and no log is left behind.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["match", "--camera", camera, "--radio", "/no/such/tty", "--log", log.to_str().expect("path")])
+        .args(["--color", "blue", "--side", "right"])
+        .output()
+        .expect("run cmunited");
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("/no/such/tty"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!log.exists(), "no log of a match that never started");
+    // An existing log is never written over, and the radio never opens.
+    std::fs::write(&log, "kept").expect("write");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["match", "--camera", camera, "--radio", radio, "--log", log.to_str().expect("path")])
+        .args(["--color", "blue", "--side", "right"])
+        .output()
+        .expect("run cmunited");
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("not written over"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(std::fs::read_to_string(&log).expect("read"), "kept");
+    assert!(drain(&mut master, 0).is_empty(), "nothing on the radio");
+    let _ = std::fs::remove_file(&log);
     let _ = std::fs::remove_file(&link);
     let _ = std::fs::remove_file(&file);
+}
+
+#[test]
+fn ctrl_c_ends_a_match_after_the_tick_in_hand_with_its_log_closed_whole() {
+    use host::io::{camera::FrameWriter, log::LoggedMatch};
+    let _turn = turn();
+    // The camera is a pipe that never ends: only Ctrl-C stops the loop.
+    let link = scratch("ctrl-c");
+    let (camera, log) = (link.with_file_name("camera"), link.with_file_name("match.mcap"));
+    let _ = std::fs::remove_file(&camera);
+    let _ = std::fs::remove_file(&log);
+    let made = std::process::Command::new("mkfifo").arg(&camera).status().expect("mkfifo");
+    assert!(made.success());
+    let (mut master, _held) = plug_held(&link);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .arg("match")
+        .arg("--camera")
+        .arg(&camera)
+        .arg("--radio")
+        .arg(&link)
+        .args(["--color", "yellow", "--side", "left", "--log"])
+        .arg(&log)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run cmunited");
+    let frames = rendered_frames(11);
+    // Opening the pipe waits for the match to open it.
+    let mut w = FrameWriter::create(&camera).expect("the camera pipe");
+    let mut sent = 0;
+    for f in &frames[..10] {
+        w.write(f).expect("a frame");
+        w.flush().expect("flush");
+        sent += drain(&mut master, 1).len();
+    }
+    assert!(sent > 0, "commands on the radio");
+    let pid = child.id().to_string();
+    assert!(std::process::Command::new("kill").args(["-INT", &pid]).status().expect("kill").success());
+    std::thread::sleep(Duration::from_millis(200));
+    // The loop is waiting for a frame: it takes this one, then stops.
+    w.write(&frames[10]).expect("a frame");
+    w.flush().expect("flush");
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while child.try_wait().expect("wait").is_none() {
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("the match did not stop on Ctrl-C");
+        }
+        let _ = drain(&mut master, 0);
+    }
+    let out = child.wait_with_output().expect("finished");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("ticks 11,"), "{stdout}");
+    let logged = LoggedMatch::read(&log).expect("the match's log");
+    assert_eq!((logged.ticks.len(), logged.cut_short.as_deref()), (11, None), "closed whole");
+    drop(w);
+    let _ = std::fs::remove_file(&camera);
+    let _ = std::fs::remove_file(&log);
+    let _ = std::fs::remove_file(&link);
 }

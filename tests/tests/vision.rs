@@ -225,10 +225,11 @@ fn the_generic_loop_runs_recorded_frames_through_vision_and_the_brain_into_a_rad
     });
     let mut brain = Brain::default();
     let mut commanded = 0;
-    let stats = runtime::run(&mut source, &mut brain, &GameState::RUNNING, &mut sink, |out, report| {
+    let stats = runtime::run(&mut source, &mut brain, &GameState::RUNNING, &mut sink, |_, brain, report| {
         let report = report.expect("the buffer always takes the bytes");
         assert!(report.rejected.is_empty(), "{report:?}");
-        commanded += out.commands.commands().len();
+        commanded += brain.output().commands.commands().len();
+        std::ops::ControlFlow::Continue(())
     })
     .expect("the loop runs to the end of the file");
     let _ = std::fs::remove_file(&path);

@@ -119,6 +119,14 @@ impl FrameWriter {
     pub fn finish(mut self) -> std::io::Result<()> {
         self.out.flush()
     }
+
+    /// Sends the frames written so far on (to a pipe's reader, say).
+    ///
+    /// # Errors
+    /// The flush failed.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
 }
 
 /// Reads a raw frame file written by [`FrameWriter`].

@@ -1,8 +1,13 @@
-//! Match logs in MCAP (issue 14, part): per camera frame the detections, the brain's beliefs
-//! drawn as a `foxglove.SceneUpdate` (robots, ball and its predicted path in the frame `field`)
-//! and the commands, and the match's events as `foxglove.Log`; JSON messages with JSON-schema
-//! schemas, zstd chunks. A log is never written over an existing file. (Not built yet: closing
-//! the log on Ctrl-C, and recovering the summary of a log cut short by a crash.)
+//! Match logs in MCAP (issue 14, part): the brain's configuration (metadata `brain`), and per
+//! tick the game state when it changes, the detections with their arrival time, the brain's
+//! beliefs drawn as a `foxglove.SceneUpdate` (robots, ball and its predicted path in the frame
+//! `field`) and the commands; the match's events as `foxglove.Log`. JSON messages with
+//! JSON-schema schemas, zstd chunks. A log is never written over an existing file.
+//!
+//! A tick's input is logged whole and exactly (numbers as the f64 that holds the f32, which
+//! JSON carries without loss), so [`LoggedMatch::read`] gives back what the brain took in and
+//! [`crate::replay`] runs it again. A log cut short (a crash before [`MatchLog::finish`]) still
+//! reads, up to its last whole chunk.
 
 use std::{
     collections::BTreeMap,
@@ -11,10 +16,13 @@ use std::{
     path::{Path, PathBuf},
 };
 
-use proto::msg::{CommandSet, DetectionFrame, TeamColor};
+use proto::msg::{
+    BallDetection, CommandSet, DetectionFrame, GameState, RobotDetection, TeamColor, WheelCommand,
+};
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
-use crate::{filter::ball::Trajectory, world::WorldModel};
+use crate::{BrainConfig, brain::Brain, filter::ball::Trajectory, runtime::TickInput, world::WorldModel};
 
 /// Why a log could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -22,12 +30,33 @@ pub enum LogError {
     /// The file exists already (a log is never written over).
     #[error("log {0}: exists already; not written over")]
     Exists(PathBuf),
-    /// The file could not be created or written.
+    /// The file could not be created, written or read.
     #[error("log {path}: {reason}")]
     Io {
         /// The file.
         path: PathBuf,
         /// Why.
+        reason: String,
+    },
+    /// The file is not a match log of ours (not MCAP, or without the brain's configuration or
+    /// its channels).
+    #[error("log {path}: not a match log: {reason}")]
+    Foreign {
+        /// The file.
+        path: PathBuf,
+        /// What is missing or wrong.
+        reason: String,
+    },
+    /// A message of the log does not hold what its topic says.
+    #[error("log {path}: message {index} on {topic}: {reason}")]
+    Message {
+        /// The file.
+        path: PathBuf,
+        /// Its topic.
+        topic: String,
+        /// Its place among the log's messages, from 0.
+        index: usize,
+        /// What is wrong.
         reason: String,
     },
 }
@@ -42,14 +71,174 @@ pub mod topics {
     pub const COMMANDS: &str = "/commands";
     /// Goals, half time and the like (`foxglove.Log`).
     pub const EVENTS: &str = "/events";
+    /// The game state (JSON, schema `cmunited.GameState`), logged when it changes.
+    pub const GAME: &str = "/game";
+    /// The metadata record that holds the brain's configuration (TOML) and the build.
+    pub const BRAIN_METADATA: &str = "brain";
+}
+
+/// A detection frame as logged (the numbers widened to f64, exactly).
+#[derive(Debug, Serialize, Deserialize)]
+struct DetectionsMsg {
+    t_capture_s: f64,
+    frame: u32,
+    /// When the frame reached the brain, s (`null`: the loop could not say).
+    received_s: Option<f64>,
+    ball: Option<BallMsg>,
+    robots: Vec<RobotMsg>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+struct BallMsg {
+    x: f64,
+    y: f64,
+    confidence: f64,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+struct RobotMsg {
+    team: Team,
+    id: Option<u8>,
+    x: f64,
+    y: f64,
+    heading: Option<f64>,
+    confidence: f64,
+}
+
+impl DetectionsMsg {
+    fn of(f: &DetectionFrame, received_s: Option<f64>) -> Self {
+        let robots = f
+            .robots()
+            .iter()
+            .map(|r| RobotMsg {
+                team: if r.is(TeamColor::Blue) { Team::Blue } else { Team::Yellow },
+                id: r.id(),
+                x: r.x_m.into(),
+                y: r.y_m.into(),
+                heading: r.heading().map(f64::from),
+                confidence: r.confidence.into(),
+            })
+            .collect();
+        let ball =
+            f.ball().map(|b| BallMsg { x: b.x_m.into(), y: b.y_m.into(), confidence: b.confidence.into() });
+        Self { t_capture_s: f.t_capture_s, frame: f.frame_number, received_s, ball, robots }
+    }
+
+    #[allow(clippy::cast_possible_truncation)] // f64s that hold f32s exactly
+    fn frame(&self) -> DetectionFrame {
+        let mut f = DetectionFrame::empty(self.frame, self.t_capture_s);
+        if let Some(b) = &self.ball {
+            f.set_ball(BallDetection { x_m: b.x as f32, y_m: b.y as f32, confidence: b.confidence as f32 });
+        }
+        for r in &self.robots {
+            let team = match r.team {
+                Team::Yellow => TeamColor::Yellow,
+                Team::Blue => TeamColor::Blue,
+            };
+            let mut d = RobotDetection::new(team, r.x as f32, r.y as f32, r.id, r.heading.map(|h| h as f32));
+            d.confidence = r.confidence as f32;
+            f.push_robot(d);
+        }
+        f
+    }
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum Team {
+    Yellow,
+    Blue,
+}
+
+/// A game state as logged.
+#[derive(Debug, Serialize, Deserialize)]
+struct GameMsg {
+    command: u8,
+    goals_yellow: u16,
+    goals_blue: u16,
+    yellow_attacks: i8,
+    for_team: u8,
+}
+
+impl From<&GameState> for GameMsg {
+    fn from(g: &GameState) -> Self {
+        Self {
+            command: g.command,
+            goals_yellow: g.goals_yellow,
+            goals_blue: g.goals_blue,
+            yellow_attacks: g.yellow_attacks,
+            for_team: g.for_team,
+        }
+    }
+}
+
+impl From<&GameMsg> for GameState {
+    fn from(g: &GameMsg) -> Self {
+        Self {
+            command: g.command,
+            goals_yellow: g.goals_yellow,
+            goals_blue: g.goals_blue,
+            yellow_attacks: g.yellow_attacks,
+            for_team: g.for_team,
+            ..Self::RUNNING
+        }
+    }
+}
+
+/// A command set as logged.
+#[derive(Debug, Serialize, Deserialize)]
+struct CommandsMsg {
+    t_s: f64,
+    commands: Vec<CommandMsg>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+struct CommandMsg {
+    id: u8,
+    left_m_s: f64,
+    right_m_s: f64,
+    kick: Option<f64>,
+}
+
+impl From<&CommandSet> for CommandsMsg {
+    fn from(set: &CommandSet) -> Self {
+        let commands = set
+            .commands()
+            .iter()
+            .map(|c| CommandMsg {
+                id: c.robot_id,
+                left_m_s: c.left_m_s.into(),
+                right_m_s: c.right_m_s.into(),
+                kick: c.kick().map(f64::from),
+            })
+            .collect();
+        Self { t_s: set.t_s, commands }
+    }
+}
+
+impl CommandsMsg {
+    #[allow(clippy::cast_possible_truncation)] // f64s that hold f32s exactly
+    fn set(&self) -> CommandSet {
+        let mut set = CommandSet::empty(self.t_s);
+        for c in &self.commands {
+            set.push(WheelCommand::new(
+                c.id,
+                c.left_m_s as f32,
+                c.right_m_s as f32,
+                c.kick.map(|k| k as f32),
+            ));
+        }
+        set
+    }
 }
 
 /// An open match log.
 pub struct MatchLog {
     path: PathBuf,
     writer: Option<mcap::Writer<BufWriter<File>>>,
-    channels: [u16; 4],
+    channels: [u16; 5],
     sequence: u32,
+    last_game: Option<GameState>,
 }
 
 impl std::fmt::Debug for MatchLog {
@@ -78,11 +267,12 @@ fn ns(t_s: f64) -> u64 {
 }
 
 impl MatchLog {
-    /// Creates the log at `path`.
+    /// Creates the log at `path`, for a brain configured as `brain` (written into the log: a
+    /// replay runs a brain configured so).
     ///
     /// # Errors
     /// The file exists, or cannot be created.
-    pub fn create(path: &Path) -> Result<Self, LogError> {
+    pub fn create(path: &Path, brain: &BrainConfig) -> Result<Self, LogError> {
         let io = |e: &dyn std::fmt::Display| LogError::Io { path: path.into(), reason: e.to_string() };
         let file = match File::create_new(path) {
             Ok(f) => f,
@@ -113,8 +303,20 @@ impl MatchLog {
                 "foxglove.Log",
                 &["timestamp", "level", "message", "name", "file", "line"],
             )?,
+            channel(
+                topics::GAME,
+                "cmunited.GameState",
+                &["command", "goals_yellow", "goals_blue", "yellow_attacks", "for_team"],
+            )?,
         ];
-        Ok(Self { path: path.into(), writer: Some(w), channels, sequence: 0 })
+        let config = brain.to_toml().map_err(|e| io(&e))?;
+        let metadata = BTreeMap::from([
+            ("config".to_string(), config),
+            ("version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+        ]);
+        w.write_metadata(&mcap::records::Metadata { name: topics::BRAIN_METADATA.into(), metadata })
+            .map_err(|e| io(&e))?;
+        Ok(Self { path: path.into(), writer: Some(w), channels, sequence: 0, last_game: None })
     }
 
     /// Where the log is.
@@ -122,7 +324,9 @@ impl MatchLog {
         &self.path
     }
 
-    fn write(&mut self, channel: usize, t_s: f64, message: &Value) -> Result<(), LogError> {
+    fn write(&mut self, channel: usize, t_s: f64, message: &impl Serialize) -> Result<(), LogError> {
+        let text = serde_json::to_vec(message)
+            .map_err(|e| LogError::Io { path: self.path.clone(), reason: e.to_string() })?;
         let Some(w) = &mut self.writer else { return Ok(()) };
         let header = mcap::records::MessageHeader {
             channel_id: self.channels[channel],
@@ -131,27 +335,28 @@ impl MatchLog {
             publish_time: ns(t_s),
         };
         self.sequence = self.sequence.wrapping_add(1);
-        w.write_to_known_channel(&header, message.to_string().as_bytes())
+        w.write_to_known_channel(&header, &text)
             .map_err(|e| LogError::Io { path: self.path.clone(), reason: e.to_string() })
     }
 
-    /// Logs a camera frame's detections (field frame), at `t_s` (s).
+    /// Logs one tick of `brain`, which has just ticked on `input`: the game state when it has
+    /// changed, the detections, the beliefs as a scene (with the ball's predicted path, 0.5 s)
+    /// and the commands, all at the tick's time.
     ///
     /// # Errors
     /// The file could not be written.
-    pub fn detections(&mut self, t_s: f64, f: &DetectionFrame) -> Result<(), LogError> {
-        let robots: Vec<Value> = f
-            .robots()
-            .iter()
-            .map(|r| {
-                json!({ "team": if r.is(TeamColor::Yellow) { "yellow" } else { "blue" }, "id": r.id(),
-                        "x": r.x_m, "y": r.y_m, "heading": r.heading(), "confidence": r.confidence })
-            })
-            .collect();
-        let ball = f.ball().map(|b| json!({ "x": b.x_m, "y": b.y_m, "confidence": b.confidence }));
-        let m =
-            json!({ "t_capture_s": f.t_capture_s, "frame": f.frame_number, "ball": ball, "robots": robots });
-        self.write(0, t_s, &m)
+    pub fn tick(&mut self, input: &TickInput, brain: &Brain) -> Result<(), LogError> {
+        let t = input.t_s();
+        if self.last_game != Some(input.game) {
+            self.write(4, t, &GameMsg::from(&input.game))?;
+            self.last_game = Some(input.game);
+        }
+        self.write(0, t, &DetectionsMsg::of(&input.frame, input.received_s))?;
+        let us = brain.config().team;
+        let world = brain.world();
+        let path = world.ball_trajectory(0.5, 0.02);
+        self.scene(t, world, us, input.game.attack_sign(us).unwrap_or(1.0), path.as_ref())?;
+        self.write(2, t, &CommandsMsg::from(&brain.output().commands))
     }
 
     /// Logs the brain's beliefs as a scene (field frame: `world`'s beliefs are in its attacking
@@ -159,7 +364,7 @@ impl MatchLog {
     ///
     /// # Errors
     /// The file could not be written.
-    pub fn scene(
+    fn scene(
         &mut self,
         t_s: f64,
         world: &WorldModel,
@@ -222,19 +427,6 @@ impl MatchLog {
         self.write(1, t_s, &json!({ "deletions": [], "entities": entities }))
     }
 
-    /// Logs the commands sent.
-    ///
-    /// # Errors
-    /// The file could not be written.
-    pub fn commands(&mut self, t_s: f64, set: &CommandSet) -> Result<(), LogError> {
-        let commands: Vec<Value> = set
-            .commands()
-            .iter()
-            .map(|c| json!({ "id": c.robot_id, "left_m_s": c.left_m_s, "right_m_s": c.right_m_s, "kick": c.kick() }))
-            .collect();
-        self.write(2, t_s, &json!({ "t_s": set.t_s, "commands": commands }))
-    }
-
     /// Logs an event (a goal, half time) as a `foxglove.Log` at level INFO.
     ///
     /// # Errors
@@ -253,5 +445,128 @@ impl MatchLog {
             w.finish().map_err(|e| LogError::Io { path: self.path.clone(), reason: e.to_string() })?;
         }
         Ok(self.path.clone())
+    }
+}
+
+/// One tick read back from a log: everything the brain took in, and the commands it sent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoggedTick {
+    /// The tick's input.
+    pub input: TickInput,
+    /// The commands logged for it.
+    pub commands: CommandSet,
+}
+
+/// A match log read back.
+#[derive(Debug, Clone)]
+pub struct LoggedMatch {
+    /// The brain's configuration the log was written with.
+    pub brain: BrainConfig,
+    /// The version of the host that wrote it.
+    pub version: String,
+    /// Every whole tick, in order.
+    pub ticks: Vec<LoggedTick>,
+    /// Why reading stopped before a finished log's end (a log cut short by a crash, or
+    /// damaged); the ticks before it are all there.
+    pub cut_short: Option<String>,
+}
+
+impl LoggedMatch {
+    /// Reads the log at `path`.
+    ///
+    /// # Errors
+    /// The file cannot be read, is not a match log of ours, or holds a message that is not what
+    /// its topic says. A log cut short is no error (see [`LoggedMatch::cut_short`]).
+    pub fn read(path: &Path) -> Result<Self, LogError> {
+        let bytes =
+            std::fs::read(path).map_err(|e| LogError::Io { path: path.into(), reason: e.to_string() })?;
+        Self::parse(path, &bytes)
+    }
+
+    /// Reads a log held in `bytes` (`path` names it in errors).
+    ///
+    /// # Errors
+    /// As [`LoggedMatch::read`].
+    pub fn parse(path: &Path, bytes: &[u8]) -> Result<Self, LogError> {
+        use mcap::records::Record;
+        let foreign = |reason: &str| LogError::Foreign { path: path.into(), reason: reason.into() };
+        if !bytes.starts_with(mcap::MAGIC) {
+            return Err(foreign("no MCAP magic at its start"));
+        }
+        let records =
+            mcap::read::ChunkFlattener::new_with_options(bytes, mcap::read::Options::IgnoreEndMagic.into())
+                .map_err(|e| foreign(&e.to_string()))?;
+        let mut topics: BTreeMap<u16, String> = BTreeMap::new();
+        let (mut brain, mut version) = (None, String::new());
+        let (mut game, mut pending) = (None, None);
+        let (mut ticks, mut cut_short, mut finished, mut index) = (Vec::new(), None, false, 0);
+        for record in records {
+            let record = match record {
+                Ok(r) => r,
+                Err(e) => {
+                    cut_short = Some(e.to_string());
+                    break;
+                }
+            };
+            match record {
+                Record::Channel(c) => {
+                    topics.insert(c.id, c.topic);
+                }
+                Record::Metadata(m) if m.name == topics::BRAIN_METADATA => {
+                    let config = m
+                        .metadata
+                        .get("config")
+                        .ok_or_else(|| foreign("`brain` metadata without `config`"))?;
+                    let c = BrainConfig::from_toml(config)
+                        .map_err(|e| foreign(&format!("the brain's configuration in it is refused: {e}")))?;
+                    brain = Some(c);
+                    version = m.metadata.get("version").cloned().unwrap_or_default();
+                }
+                Record::Message { header, data } => {
+                    let topic = topics.get(&header.channel_id).map_or("?", String::as_str);
+                    let bad = |reason: String| LogError::Message {
+                        path: path.into(),
+                        topic: topic.into(),
+                        index,
+                        reason,
+                    };
+                    match topic {
+                        topics::GAME => {
+                            let g: GameMsg = serde_json::from_slice(&data).map_err(|e| bad(e.to_string()))?;
+                            game = Some(GameState::from(&g));
+                        }
+                        topics::DETECTIONS => {
+                            let d: DetectionsMsg =
+                                serde_json::from_slice(&data).map_err(|e| bad(e.to_string()))?;
+                            pending = Some((d.frame(), d.received_s));
+                        }
+                        topics::COMMANDS => {
+                            let c: CommandsMsg =
+                                serde_json::from_slice(&data).map_err(|e| bad(e.to_string()))?;
+                            if let Some((frame, received_s)) = pending.take() {
+                                let game =
+                                    game.ok_or_else(|| bad("commands before any game state".into()))?;
+                                ticks.push(LoggedTick {
+                                    input: TickInput { frame, received_s, game },
+                                    commands: c.set(),
+                                });
+                            }
+                        }
+                        _ => {}
+                    }
+                    index += 1;
+                }
+                Record::Footer(_) => finished = true,
+                _ => {}
+            }
+        }
+        let brain = brain.ok_or_else(|| foreign("no `brain` metadata (the brain's configuration)"))?;
+        if !topics.values().any(|t| t == topics::DETECTIONS) && cut_short.is_none() {
+            return Err(foreign("no /detections channel"));
+        }
+        if cut_short.is_none() && !finished {
+            cut_short = Some("no footer: the log was never finished".into());
+        }
+        Ok(Self { brain, version, ticks, cut_short })
     }
 }

@@ -15,7 +15,7 @@ pub mod tournament;
 pub mod trials;
 pub mod umpire;
 
-use proto::msg::{CommandSet, DetectionFrame, GameCommand, GameState, TeamColor};
+use proto::msg::{CommandSet, GameCommand, GameState, TeamColor};
 use sim::{
     GameEvent, Opponent, OpponentTeam, Referee, RefereeConfig, Scenario, Setup, Sim, SimConfig, SimEvent,
     TaskSpec,
@@ -143,8 +143,9 @@ pub struct SimLoop {
     pub events: Vec<Event>,
     /// Camera frames the brain has taken.
     pub frames: u64,
-    /// The latest detection frame our brain took (field frame).
-    pub last_frame: Option<DetectionFrame>,
+    /// The latest tick's input to our brain: its detection frame (field frame), arrival time
+    /// and game state.
+    pub last_input: Option<runtime::TickInput>,
     /// Commands dropped by the packer (non-finite numbers).
     pub rejected_commands: u64,
     trace: bool,
@@ -172,7 +173,7 @@ impl SimLoop {
             arrived: Vec::new(),
             events: Vec::new(),
             frames: 0,
-            last_frame: None,
+            last_input: None,
             rejected_commands: 0,
             trace: false,
         }
@@ -354,7 +355,7 @@ impl SimLoop {
                 }));
             }
             self.frames += 1;
-            self.last_frame = Some(ours);
+            self.last_input = Some(runtime::TickInput { frame: ours, received_s: now, game });
         }
         if let Some(frame) = detections {
             let game = self.game_state();
