@@ -79,7 +79,7 @@ fn to_radio(c: &mut Criterion) {
     };
     let Some(port) = slave.name() else { return };
     drop(slave);
-    let Ok(mut radio) = SerialRadio::open(SerialConfig { port, ..SerialConfig::default() }, 0) else {
+    let Ok(mut radio) = SerialRadio::open(SerialConfig { port, ..SerialConfig::default() }) else {
         eprintln!("the pty's slave would not open: the detection-to-radio bench is skipped");
         return;
     };

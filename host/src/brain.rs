@@ -146,9 +146,28 @@ impl BrainConfig {
             return Err(ConfigError::Parse(format!("{key}: not a finite number")));
         }
         let c: Self = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
-        c.robot.validate()?;
-        c.field.validate()?;
-        Ok(c)
+        c.validated()
+    }
+
+    /// A configuration from a TOML tree already parsed (the top level of a host configuration
+    /// file, `crate::config`), checked as [`BrainConfig::from_toml`] checks text.
+    ///
+    /// # Errors
+    /// As [`BrainConfig::from_toml`]; the message names the key.
+    pub fn from_tree(tree: toml::Value) -> Result<Self, ConfigError> {
+        if let Some(key) = first_non_finite(&tree, "") {
+            return Err(ConfigError::Parse(format!("{key}: not a finite number")));
+        }
+        let c: Self = tree
+            .try_into()
+            .map_err(|e: toml::de::Error| ConfigError::Parse(e.to_string().trim().to_string()))?;
+        c.validated()
+    }
+
+    fn validated(self) -> Result<Self, ConfigError> {
+        self.robot.validate()?;
+        self.field.validate()?;
+        Ok(self)
     }
 
     /// Reads a configuration from the TOML file at `path` (at most 1 MiB of UTF-8, see

@@ -10,6 +10,7 @@
 //! [`world`], [`skills`] ← [`strategy`] ← [`brain`] ← [`io`], [`runtime`] ← [`simulation`].
 
 pub mod brain;
+pub mod config;
 pub mod control;
 pub mod filter;
 pub mod geom;

@@ -93,6 +93,17 @@ enum Command {
         /// The log (`.mcap`, from `play` or `match`).
         log: PathBuf,
     },
+    /// The configuration file: `--print` writes every key with its default (a starting file);
+    /// `--check FILE` reads one, refusing an unknown key or a bad value with the key named, and
+    /// prints it whole.
+    Config {
+        /// Print the defaults.
+        #[arg(long)]
+        print: bool,
+        /// Check this file and print it with the defaults filled in.
+        #[arg(long, conflicts_with = "print")]
+        check: Option<PathBuf>,
+    },
     /// For a robot on the bench: through the serial radio at PORT, each robot in turn turns its
     /// wheels forward, then back, then stops (no kick unless asked); prints what came back.
     RadioTest {
@@ -126,35 +137,38 @@ enum Command {
 /// `match`.
 #[derive(Debug, clap::Args)]
 struct MatchArgs {
-    /// The camera: a V4L2 device (`/dev/video0`) or a recorded frames file.
+    /// The camera: a V4L2 device (`/dev/video0`) or a recorded frames file; default: the
+    /// configuration's `match.camera`.
     #[arg(long)]
-    camera: PathBuf,
-    /// The radio's serial port.
+    camera: Option<PathBuf>,
+    /// The radio's serial port; default: the configuration's `radio.port`.
     #[arg(long)]
-    radio: String,
-    /// Our team's colour.
+    radio: Option<String>,
+    /// Our team's colour (or `team` in the configuration: one of them must say).
     #[arg(long, value_enum)]
-    color: Color,
-    /// The side of our goal, as the camera sees the field (left: −x).
+    color: Option<Color>,
+    /// The side of our goal, as the camera sees the field (left: −x); or `match.side` in the
+    /// configuration: one of them must say.
     #[arg(long, value_enum)]
-    side: Side,
-    /// A brain configuration (TOML); the team colour is --color's.
+    side: Option<Side>,
+    /// The configuration (TOML, `cmunited config --print`): the brain, `[match]`, `[radio]`.
     #[arg(long)]
     config: Option<PathBuf>,
-    /// The camera's calibration (TOML, `cmunited calibrate`); default: the simulator's.
+    /// The camera's calibration (TOML, `cmunited calibrate`); default: the configuration's, or
+    /// the simulator's.
     #[arg(long)]
     calibration: Option<PathBuf>,
-    /// The colour calibration (TOML); default: the simulator's.
+    /// The colour calibration (TOML); default: the configuration's, or the simulator's.
     #[arg(long)]
     colors: Option<PathBuf>,
-    /// Baud rate, bit/s.
-    #[arg(long, default_value_t = 115_200)]
-    baud: u32,
-    /// The team's radio link id.
-    #[arg(long, default_value_t = 0)]
-    link: u8,
+    /// Baud rate, bit/s; default: the configuration's (115200).
+    #[arg(long)]
+    baud: Option<u32>,
+    /// The team's radio link id; default: the configuration's (0).
+    #[arg(long)]
+    link: Option<u8>,
     /// The match log to write (never over an existing file); default
-    /// `logs/match-<unix ms>.mcap`.
+    /// `<match.log_dir>/match-<unix ms>.mcap` (`logs/`).
     #[arg(long)]
     log: Option<PathBuf>,
 }
@@ -267,6 +281,15 @@ fn main() -> Result<()> {
             radio_test(&port, robot, baud, link, speed, kick)
         }
         Command::Match(args) => field_match(&args),
+        Command::Config { print, check } => {
+            let config = match check {
+                Some(path) => host::config::HostConfig::load(&path).map_err(anyhow::Error::msg)?,
+                None if print => host::config::HostConfig::default(),
+                None => anyhow::bail!("config: give --print, or --check FILE"),
+            };
+            print!("{}", config.to_toml()?);
+            Ok(())
+        }
         Command::Replay { log } => replay(&log).or_else(|e| {
             eprintln!("Error: {e:#}");
             std::process::exit(2)
@@ -280,10 +303,9 @@ fn main() -> Result<()> {
     }
 }
 
-/// A new log's path under `logs/` (created if need be): `logs/<what>-<unix ms>.mcap`.
-fn new_log_path(what: &str) -> Result<PathBuf> {
-    let dir = std::path::Path::new("logs");
-    std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("logs/: {e}"))?;
+/// A new log's path in `dir` (created if need be): `<dir>/<what>-<unix ms>.mcap`.
+fn new_log_path(dir: &std::path::Path, what: &str) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
     let stamp =
         std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis());
     Ok(dir.join(format!("{what}-{stamp}.mcap")))
@@ -336,48 +358,66 @@ fn replay(path: &std::path::Path) -> Result<()> {
 
 fn field_match(a: &MatchArgs) -> Result<()> {
     use host::{
-        BrainConfig,
+        config::{GoalSide, HostConfig},
         io::{
             camera::{FrameSource, RecordedFrames, V4l2Camera},
-            serial,
+            serial::{self, SerialConfig},
             source::VisionSource,
         },
         vision::{ColorCalibration, Vision, VisionConfig, lut::SIM_CALIBRATION},
     };
     use proto::msg::{GameCommand, GameState, TeamColor};
     use std::os::unix::fs::FileTypeExt;
-    let mut brain_config = match &a.config {
-        Some(p) => BrainConfig::load(p).map_err(anyhow::Error::msg)?,
-        None => BrainConfig::default(),
+    let file = match &a.config {
+        Some(p) => HostConfig::load(p).map_err(anyhow::Error::msg)?,
+        None => HostConfig::default(),
     };
-    brain_config.team = if a.color == Color::Yellow { TeamColor::Yellow } else { TeamColor::Blue };
-    let cam = match &a.calibration {
+    let mut brain_config = file.brain;
+    brain_config.team = match a.color {
+        Some(Color::Yellow) => TeamColor::Yellow,
+        Some(Color::Blue) => TeamColor::Blue,
+        None if file.team_given => file.brain.team,
+        None => anyhow::bail!("no team colour: give --color, or `team` in the configuration"),
+    };
+    let side = match a.side {
+        Some(Side::Left) => GoalSide::Left,
+        Some(Side::Right) => GoalSide::Right,
+        None => file.field_match.side.ok_or_else(|| {
+            anyhow::anyhow!("no side for our goal: give --side, or `side` in the configuration's [match]")
+        })?,
+    };
+    let camera_path = a.camera.clone().unwrap_or_else(|| file.field_match.camera.clone());
+    let radio_config = SerialConfig {
+        port: a.radio.clone().unwrap_or_else(|| file.radio.port.clone()),
+        baud: a.baud.unwrap_or(file.radio.baud),
+        link: a.link.unwrap_or(file.radio.link),
+        ..file.radio.clone()
+    };
+    let cam = match a.calibration.as_ref().or(file.field_match.calibration.as_ref()) {
         Some(p) => camera::Camera::load(p).map_err(anyhow::Error::msg)?,
         None => camera::Camera::overhead_default(),
     };
-    let colors = match &a.colors {
+    let colors = match a.colors.as_ref().or(file.field_match.colors.as_ref()) {
         Some(p) => ColorCalibration::load(p).map_err(anyhow::Error::msg)?,
         None => ColorCalibration::parse(SIM_CALIBRATION).map_err(anyhow::Error::msg)?,
     };
     let (width, height) = (cam.width, cam.height);
     let vision = Vision::new(VisionConfig::default(), &colors, cam).map_err(anyhow::Error::msg)?;
     // Every input is checked before the radio opens, so a bad one never moves a robot.
-    let device = std::fs::metadata(&a.camera).map(|m| m.file_type().is_char_device()).unwrap_or(false);
+    let device = std::fs::metadata(&camera_path).map(|m| m.file_type().is_char_device()).unwrap_or(false);
     let frames: Box<dyn FrameSource> = if device {
-        Box::new(V4l2Camera::open(&a.camera, width, height)?)
+        Box::new(V4l2Camera::open(&camera_path, width, height)?)
     } else {
-        Box::new(RecordedFrames::open(&a.camera)?)
+        Box::new(RecordedFrames::open(&camera_path)?)
     };
     let mut source = VisionSource::new(frames, vision);
     let log_path = match &a.log {
         Some(p) => p.clone(),
-        None => new_log_path("match")?,
+        None => new_log_path(&file.field_match.log_dir, "match")?,
     };
     let mut log = host::io::log::MatchLog::create(&log_path, &brain_config)?;
-    let radio = serial::SerialRadio::open(
-        serial::SerialConfig { port: a.radio.clone(), baud: a.baud, ..Default::default() },
-        a.link,
-    );
+    let (port, baud) = (radio_config.port.clone(), radio_config.baud);
+    let radio = serial::SerialRadio::open(radio_config);
     let mut radio = match radio {
         Ok(r) => r,
         Err(e) => {
@@ -388,8 +428,8 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         }
     };
     // Our goal on the left: we attack +x; the game state says where yellow attacks.
-    let ours = if a.side == Side::Left { 1.0 } else { -1.0 };
-    let yellow_attacks = if a.color == Color::Yellow { ours } else { -ours };
+    let ours = if side == GoalSide::Left { 1.0 } else { -1.0 };
+    let yellow_attacks = if brain_config.team == TeamColor::Yellow { ours } else { -ours };
     let game = GameState::new(GameCommand::Running, yellow_attacks);
     let mut brain = host::Brain::new(brain_config);
     // Ctrl-C (or SIGTERM) ends the loop after the tick in hand, so the log is closed whole.
@@ -398,12 +438,10 @@ fn field_match(a: &MatchArgs) -> Result<()> {
     ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
         .context("cannot watch for Ctrl-C")?;
     eprintln!(
-        "match: camera {}, radio {} ({} bit/s), {:?} defending the {:?} goal; log {}",
-        a.camera.display(),
-        a.radio,
-        a.baud,
-        a.color,
-        a.side,
+        "match: camera {}, radio {port} ({baud} bit/s), {:?} defending the {:?} goal; log {}",
+        camera_path.display(),
+        brain_config.team,
+        side,
         log_path.display()
     );
     let mut down_reported = false;
@@ -470,8 +508,8 @@ fn radio_test(
     if robot.is_some_and(|r| usize::from(r) >= proto::MAX_ROBOTS) {
         anyhow::bail!("--robot: ids are 0 to {}", proto::MAX_ROBOTS - 1);
     }
-    let config = serial::SerialConfig { port: port.into(), baud, ..Default::default() };
-    let mut radio = serial::SerialRadio::open(config, link)?;
+    let config = serial::SerialConfig { port: port.into(), baud, link, ..Default::default() };
+    let mut radio = serial::SerialRadio::open(config)?;
     let robots: Vec<u8> = robot.map_or_else(|| (0..proto::MAX_ROBOTS as u8).collect(), |r| vec![r]);
     let (each_s, start) = (1.5, std::time::Instant::now());
     eprintln!("radio-test on {port}: robots {robots:?}, {speed} m/s forward then back, {each_s} s each");
@@ -568,7 +606,7 @@ mod play {
             lp = lp.with_pixel_vision(sim::render::RenderConfig::default());
         }
         let mut log = host::io::log::MatchLog::create(
-            &super::new_log_path(&format!("match-seed{seed}"))?,
+            &super::new_log_path(Path::new("logs"), &format!("match-seed{seed}"))?,
             lp.brain.config(),
         )?;
         let mut printed = 0;
@@ -721,7 +759,8 @@ mod play {
             jobs: a.jobs.unwrap_or(cores),
             shard,
             brain: match &a.config {
-                Some(path) => BrainConfig::load(path).map_err(anyhow::Error::msg)?,
+                // One configuration file serves every command: its brain here.
+                Some(path) => host::config::HostConfig::load(path).map_err(anyhow::Error::msg)?.brain,
                 None => BrainConfig::default(),
             },
         };

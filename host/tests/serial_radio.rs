@@ -87,11 +87,12 @@ fn frames_arrive_byte_exact_and_an_unplug_loses_no_tick() {
     let config = SerialConfig {
         port: link.display().to_string(),
         baud: 115_200,
+        link: 3,
         retry_first_s: 0.01,
         retry_max_s: 0.04,
         telemetry_every: 4,
     };
-    let mut radio = SerialRadio::open(config, 3).expect("open the radio");
+    let mut radio = SerialRadio::open(config).expect("open the radio");
     // What the radio should write, tick by tick: the same packer, the same sequence numbers
     // (the radio packs every tick, sent or not).
     let mut reference = CommandPacker::new(3).with_telemetry_every(4);
@@ -173,12 +174,12 @@ fn a_missing_port_is_a_clear_error_at_the_start() {
     let link = scratch("missing");
     let _ = std::fs::remove_file(&link);
     let config = SerialConfig { port: link.display().to_string(), ..SerialConfig::default() };
-    match SerialRadio::open(config, 0) {
+    match SerialRadio::open(config) {
         Err(e @ SerialError::Open { .. }) => assert!(e.to_string().contains("radio"), "{e}"),
         other => panic!("{other:?}"),
     }
     let bad = SerialConfig { retry_first_s: f64::NAN, ..SerialConfig::default() };
-    assert!(matches!(SerialRadio::open(bad, 0), Err(SerialError::Config(_))));
+    assert!(matches!(SerialRadio::open(bad), Err(SerialError::Config(_))));
 }
 
 /// Runs `cmunited args`, reading the robot's side of the pty while it runs (a pty's buffered
@@ -323,6 +324,33 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
     assert_eq!((logged.ticks.len(), logged.cut_short.as_deref()), (20, None));
     assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
     let _ = std::fs::remove_file(&log);
+    // The same match from one configuration file, no flags but the file (and the log).
+    let config = link.with_file_name("host.toml");
+    std::fs::write(
+        &config,
+        format!("team = \"yellow\"\n[match]\nside = \"left\"\ncamera = {camera:?}\n[radio]\nport = {radio:?}\nlink = 2\n"),
+    )
+    .expect("write");
+    let (c, l) = (config.to_str().expect("path"), log.to_str().expect("path"));
+    let (out, mut again) = run_reading(&mut master, &["match", "--config", c, "--log", l]);
+    again.extend(drain(&mut master, 0));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(again, bytes, "the same bytes as with the flags");
+    let _ = std::fs::remove_file(&log);
+    // Without a colour from either, no match: the error says where to give one.
+    std::fs::write(&config, format!("[match]\nside = \"left\"\ncamera = {camera:?}\n")).expect("write");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["match", "--config", c, "--radio", radio, "--log", l])
+        .output()
+        .expect("run cmunited");
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("--color"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!log.exists());
+    let _ = std::fs::remove_file(&config);
     let mut decoder = proto::FrameDecoder::<64>::new();
     let mut frames = 0;
     decoder.feed(&bytes, |raw| {

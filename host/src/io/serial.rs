@@ -28,6 +28,8 @@ pub struct SerialConfig {
     pub port: String,
     /// Baud rate, bit/s.
     pub baud: u32,
+    /// The team's radio link id (the robots' firmware listens to one).
+    pub link: u8,
     /// After a failure the port is tried again this long after, s …
     pub retry_first_s: f64,
     /// … doubling at each failed try up to this, s.
@@ -42,6 +44,7 @@ impl Default for SerialConfig {
         Self {
             port: "/dev/ttyUSB0".into(),
             baud: 115_200,
+            link: 0,
             retry_first_s: 0.05,
             retry_max_s: 2.0,
             telemetry_every: 6,
@@ -105,12 +108,13 @@ fn open_port(config: &SerialConfig) -> Result<TTYPort, SerialError> {
 }
 
 impl SerialRadio {
-    /// Opens the radio at `config.port` for team link `team_link_id`.
+    /// Opens the radio at `config.port` for team link `config.link`.
     ///
     /// # Errors
     /// The port cannot be opened now (a radio that is missing at the start is a setup error,
     /// not a link that dropped), or a retry time is not a positive number.
-    pub fn open(config: SerialConfig, team_link_id: u8) -> Result<Self, SerialError> {
+    pub fn open(config: SerialConfig) -> Result<Self, SerialError> {
+        let team_link_id = config.link;
         for (name, v) in [("retry_first_s", config.retry_first_s), ("retry_max_s", config.retry_max_s)] {
             if !(v.is_finite() && v > 0.0 && v <= 3600.0) {
                 return Err(SerialError::Config(format!("{name} = {v}: not within (0, 3600] s")));
