@@ -41,9 +41,10 @@ fn scene() -> Setup {
     Setup { ball_xy: (0.15, 0.05), ball_velocity: (0.3, 0.2), robots }
 }
 
-fn benches(c: &mut Criterion) {
+/// The bench frame as `camera` sees it, and the vision for that camera.
+fn frame_and_vision(camera: camera::Camera) -> (sim::render::RenderedFrame, Vision) {
     let mut sim = Sim::new(SimConfig::default(), &scene());
-    let render = RenderConfig::default();
+    let render = RenderConfig { camera, ..RenderConfig::default() };
     sim.enable_rendering(Renderer::new(render, &sim.config().field));
     let frame = loop {
         sim.step();
@@ -52,7 +53,12 @@ fn benches(c: &mut Criterion) {
         }
     };
     let colors = ColorCalibration::parse(SIM_CALIBRATION).expect("calibration");
-    let mut vision = Vision::new(VisionConfig::default(), &colors, render.camera).expect("vision");
+    let vision = Vision::new(VisionConfig::default(), &colors, camera).expect("vision");
+    (frame, vision)
+}
+
+fn benches(c: &mut Criterion) {
+    let (frame, mut vision) = frame_and_vision(RenderConfig::default().camera);
     let f = FrameRef::new(PixelFormat::Yuyv, frame.width, frame.height, &frame.yuyv).expect("frame");
     let det = vision.process(&f, 0.0, 0).expect("vision");
     assert!(det.ball().is_some() && det.robots().len() == 10, "the bench frame must show everything");
@@ -61,6 +67,30 @@ fn benches(c: &mut Criterion) {
     c.bench_function("copy 640x480 YUYV frame", |b| b.iter(|| copy.copy_from_slice(black_box(&frame.yuyv))));
     c.bench_function("vision 640x480 YUYV, 10 robots + ball", |b| {
         b.iter(|| vision.process(black_box(&f), 0.0, 0).expect("vision"))
+    });
+
+    // A common SSL camera size: the same field, twice the resolution across.
+    let base = RenderConfig::default().camera;
+    let big = camera::Camera {
+        width: 1280,
+        height: 1024,
+        fx: 2.0 * base.fx,
+        fy: 2.0 * base.fy,
+        cx: 640.0,
+        cy: 512.0,
+        ..base
+    };
+    let (big_frame, mut big_vision) = frame_and_vision(big);
+    let bf =
+        FrameRef::new(PixelFormat::Yuyv, big_frame.width, big_frame.height, &big_frame.yuyv).expect("frame");
+    let big_det = big_vision.process(&bf, 0.0, 0).expect("vision");
+    assert!(big_det.ball().is_some() && big_det.robots().len() == 10, "the big frame must show everything");
+    let mut big_copy = vec![0u8; big_frame.yuyv.len()];
+    c.bench_function("copy 1280x1024 YUYV frame", |b| {
+        b.iter(|| big_copy.copy_from_slice(black_box(&big_frame.yuyv)))
+    });
+    c.bench_function("vision 1280x1024 YUYV, 10 robots + ball", |b| {
+        b.iter(|| big_vision.process(black_box(&bf), 0.0, 0).expect("vision"))
     });
 
     // The world model on a stream of frames of the same 11 objects.

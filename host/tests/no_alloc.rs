@@ -128,3 +128,54 @@ fn a_tick_after_warm_up_allocates_nothing() {
     assert!(commands > 770 * 4, "robots commanded: {commands}");
     assert_eq!(during, 0, "{during} allocations in 780 ticks");
 }
+
+#[test]
+fn vision_after_warm_up_allocates_nothing() {
+    use host::vision::{
+        FrameRef, PixelFormat, Vision, VisionConfig,
+        lut::{ColorCalibration, SIM_CALIBRATION},
+    };
+    use sim::{
+        RobotSetup, Setup, Sim, SimConfig,
+        render::{RenderConfig, Renderer},
+    };
+    let robots = (0..5u8)
+        .flat_map(|id| {
+            let f = f32::from(id);
+            [TeamColor::Yellow, TeamColor::Blue].map(|team| RobotSetup {
+                team,
+                id,
+                x: -1.0 + 0.5 * f,
+                y: if team == TeamColor::Yellow { 0.35 } else { -0.35 },
+                heading: 0.6 * f,
+            })
+        })
+        .collect();
+    let setup = Setup { ball_xy: (0.1, 0.05), ball_velocity: (0.4, 0.1), robots };
+    let mut sim = Sim::new(SimConfig::default(), &setup);
+    let render = RenderConfig::default();
+    sim.enable_rendering(Renderer::new(render, &sim.config().field));
+    let mut frames = Vec::new();
+    while frames.len() < 12 {
+        sim.step();
+        if let Some(f) = sim.take_rendered() {
+            frames.push(f);
+        }
+    }
+    let colors = ColorCalibration::parse(SIM_CALIBRATION).expect("calibration");
+    let mut vision = Vision::new(VisionConfig::default(), &colors, render.camera).expect("vision");
+    let mut seen = 0;
+    let mut counted = 0;
+    for (i, f) in frames.iter().enumerate() {
+        let frame = FrameRef::new(PixelFormat::Yuyv, f.width, f.height, &f.yuyv).expect("frame");
+        let before = allocations();
+        let d = vision.process(&frame, i as f64 / 60.0, i as u32).expect("vision");
+        // The first frames size the buffers.
+        if i >= 4 {
+            counted += allocations() - before;
+        }
+        seen += d.robots().len();
+    }
+    assert!(seen >= 12 * 9, "the robots are seen: {seen}");
+    assert_eq!(counted, 0, "allocations after warm-up");
+}

@@ -37,6 +37,10 @@ pub struct GoalkeeperConfig {
     pub engage_m: f32,
     /// A ball is cleared only when at least this far in front of the goalie's line, m.
     pub clear_depth_m: f32,
+    /// A ball pinned between the goalie and an opponent (each within this gap of touching it)
+    /// is held: the goalie stands still as a wall, for turning or driving off would let it
+    /// squeeze past into our goal; 0 turns the rule off, m.
+    pub pinned_gap_m: f32,
 }
 
 impl Default for GoalkeeperConfig {
@@ -51,6 +55,7 @@ impl Default for GoalkeeperConfig {
             clear_speed_m_s: 0.3,
             engage_m: 0.3,
             clear_depth_m: 0.05,
+            pinned_gap_m: 0.0,
         }
     }
 }
@@ -73,6 +78,8 @@ pub enum Keeping {
         /// Where the kick aims, m.
         target: Vec2,
     },
+    /// The ball pinned between the goalie and an opponent: standing still as a wall.
+    Hold,
 }
 
 impl Keeping {
@@ -84,6 +91,7 @@ impl Keeping {
             Self::Save { entry } => Task::Goto { target: entry, heading: across },
             Self::Position { at } => Task::Cover { target: at, heading: across },
             Self::Clear { target } => Task::Shoot { target },
+            Self::Hold => Task::Stop,
         }
     }
 }
@@ -165,6 +173,12 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, blockers: &[Vec2]) 
     // A ball on the goalie's line or behind it cannot be got behind: it is blocked, not cleared
     // (turning round next to it would sweep it in with a corner).
     let clearable = in_box(cfg, scene, scene.ball) && scene.ball.x > line_x(cfg, scene) + cfg.clear_depth_m;
+    let touching = |p: Vec2| {
+        (p - scene.ball).length() < scene.robot.half_size_m + scene.ball_radius_m + cfg.pinned_gap_m
+    };
+    if cfg.pinned_gap_m > 0.0 && touching(me) && scene.theirs.iter().any(|&o| touching(o)) {
+        return Keeping::Hold;
+    }
     // A shot first: the speed towards our goal line (a ball rolling in along the line near a
     // post is one, whatever its angle to the goal's centre), on a path into the mouth.
     if -scene.ball_velocity.x > cfg.shot_speed_m_s

@@ -54,8 +54,13 @@ pub struct Vision {
     camera: Camera,
     runs: Vec<Run>,
     row_starts: Vec<usize>,
-    parent: Vec<u32>,
+    scratch: regions::Scratch,
     regions: Vec<Region>,
+    /// Scratch of the identification, kept so that a frame allocates nothing once warm.
+    markers: Vec<Blob>,
+    patches: Vec<Blob>,
+    used: Vec<bool>,
+    near: Vec<(usize, f32)>,
     /// Expected areas, px, at the image centre: ball, marker, patch.
     expected_px: (f32, f32, f32),
 }
@@ -94,8 +99,12 @@ impl Vision {
             camera,
             runs: Vec::new(),
             row_starts: Vec::new(),
-            parent: Vec::new(),
+            scratch: regions::Scratch::default(),
             regions: Vec::new(),
+            markers: Vec::new(),
+            patches: Vec::new(),
+            used: Vec::new(),
+            near: Vec::new(),
         })
     }
 
@@ -130,7 +139,7 @@ impl Vision {
             });
         }
         runs::encode(frame, &self.lut, &mut self.runs, &mut self.row_starts);
-        regions::connect(&self.runs, &self.row_starts, &mut self.parent, &mut self.regions);
+        regions::connect(&self.runs, &self.row_starts, &mut self.scratch, &mut self.regions);
         let mut out = DetectionFrame::empty(frame_number, t_capture_s);
         let c = self.config;
         let (ball_px, marker_px, patch_px) = self.expected_px;
@@ -150,13 +159,15 @@ impl Vision {
             });
         }
 
-        let mut markers = Vec::new();
-        let mut patches = Vec::new();
+        let (markers, patches, used, near) =
+            (&mut self.markers, &mut self.patches, &mut self.used, &mut self.near);
+        markers.clear();
+        patches.clear();
         for r in &self.regions {
             let class = ColorClass::ALL[usize::from(r.class).min(5)];
             let (min, list) = match class {
-                ColorClass::Yellow | ColorClass::Blue => (marker_px, &mut markers),
-                ColorClass::Green | ColorClass::Pink | ColorClass::Cyan => (patch_px, &mut patches),
+                ColorClass::Yellow | ColorClass::Blue => (marker_px, &mut *markers),
+                ColorClass::Green | ColorClass::Pink | ColorClass::Cyan => (patch_px, &mut *patches),
                 ColorClass::Orange => continue,
             };
             if (r.area as f32) < c.min_marker_fraction * min {
@@ -171,13 +182,14 @@ impl Vision {
             TeamColor::Blue => ColorClass::Blue,
         };
         let reach = c.pattern.patch_offset.length() * 1.5;
-        let mut used = vec![false; patches.len()];
-        for m in &markers {
+        used.clear();
+        used.resize(patches.len(), false);
+        for m in markers.iter() {
             let team = if m.class == ColorClass::Yellow { TeamColor::Yellow } else { TeamColor::Blue };
             let mut det = RobotDetection::new(team, m.field.x, m.field.y, None, None);
             det.confidence = (m.area as f32 / marker_px).min(1.0);
             if m.class == ours {
-                if let Some((heading, id, a, b)) = read_pattern(m.field, &patches, &used, reach) {
+                if let Some((heading, id, a, b)) = read_pattern(m.field, patches, used, reach, near) {
                     det.heading_rad = heading;
                     det.id = id;
                     det.flags = RobotDetection::ID_KNOWN | RobotDetection::HEADING_KNOWN;
@@ -195,13 +207,22 @@ impl Vision {
 
 /// The heading and id from the two patches nearest a marker: the patches sit ahead of the
 /// centre, one each side, so their midpoint gives the heading and the side of each its digit.
-fn read_pattern(m: Vec2, patches: &[Blob], used: &[bool], reach: f32) -> Option<(f32, u8, usize, usize)> {
-    let mut near: Vec<(usize, f32)> = patches
-        .iter()
-        .enumerate()
-        .filter(|(i, p)| !used[*i] && (p.field - m).length() <= reach)
-        .map(|(i, p)| (i, (p.field - m).length()))
-        .collect();
+/// `near` is scratch.
+fn read_pattern(
+    m: Vec2,
+    patches: &[Blob],
+    used: &[bool],
+    reach: f32,
+    near: &mut Vec<(usize, f32)>,
+) -> Option<(f32, u8, usize, usize)> {
+    near.clear();
+    near.extend(
+        patches
+            .iter()
+            .enumerate()
+            .filter(|(i, p)| !used[*i] && (p.field - m).length() <= reach)
+            .map(|(i, p)| (i, (p.field - m).length())),
+    );
     near.sort_by(|a, b| a.1.total_cmp(&b.1));
     let (&(a, _), &(b, _)) = (near.first()?, near.get(1)?);
     let (pa, pb) = (patches[a], patches[b]);

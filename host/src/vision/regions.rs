@@ -36,10 +36,19 @@ fn union(parent: &mut [u32], a: u32, b: u32) {
     }
 }
 
+/// Scratch space of [`connect`], kept between frames so that a warm one allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    parent: Vec<u32>,
+    slot: Vec<u32>,
+    sums: Vec<(f64, f64)>,
+}
+
 /// Joins `runs` (as [`super::runs::encode`] left them, with their `row_starts`) into regions,
-/// appended to `out` (cleared first). `parent` is scratch space.
-pub fn connect(runs: &[Run], row_starts: &[usize], parent: &mut Vec<u32>, out: &mut Vec<Region>) {
+/// appended to `out` (cleared first).
+pub fn connect(runs: &[Run], row_starts: &[usize], scratch: &mut Scratch, out: &mut Vec<Region>) {
     out.clear();
+    let Scratch { parent, slot, sums } = scratch;
     parent.clear();
     parent.extend(0..runs.len() as u32);
     for w in row_starts.windows(3) {
@@ -58,8 +67,9 @@ pub fn connect(runs: &[Run], row_starts: &[usize], parent: &mut Vec<u32>, out: &
         }
     }
     // Accumulate per root, in the order roots appear.
-    let mut slot = vec![u32::MAX; runs.len()];
-    let mut sums: Vec<(f64, f64)> = Vec::new();
+    slot.clear();
+    slot.resize(runs.len(), u32::MAX);
+    sums.clear();
     for (k, r) in runs.iter().enumerate() {
         let root = find(parent, k as u32) as usize;
         if slot[root] == u32::MAX {
@@ -76,7 +86,7 @@ pub fn connect(runs: &[Run], row_starts: &[usize], parent: &mut Vec<u32>, out: &
         sums[s].0 += f64::from(len) * (f64::from(r.x0) + f64::from(r.x1)) / 2.0;
         sums[s].1 += f64::from(len) * (f64::from(r.y) + 0.5);
     }
-    for (g, (sx, sy)) in out.iter_mut().zip(sums) {
+    for (g, &mut (sx, sy)) in out.iter_mut().zip(sums) {
         g.cx = (sx / f64::from(g.area)) as f32;
         g.cy = (sy / f64::from(g.area)) as f32;
     }
@@ -96,8 +106,8 @@ mod tests {
         // the first; row 2: class 1 [6,7) touches nothing of its class.
         let runs = [run(0, 0, 3, 0), run(0, 5, 8, 1), run(1, 2, 6, 0), run(2, 6, 7, 1)];
         let starts = [0, 2, 3, 4];
-        let (mut parent, mut out) = (Vec::new(), Vec::new());
-        connect(&runs, &starts, &mut parent, &mut out);
+        let (mut scratch, mut out) = (Scratch::default(), Vec::new());
+        connect(&runs, &starts, &mut scratch, &mut out);
         assert_eq!(out.len(), 3, "{out:?}");
         assert_eq!((out[0].class, out[0].area, out[0].bbox), (0, 7, [0, 0, 6, 2]));
         assert!((out[0].cx - (3.0 * 1.5 + 4.0 * 4.0) / 7.0).abs() < 1e-5);
@@ -111,8 +121,8 @@ mod tests {
         // Two legs joined at the bottom: union-find must merge them late.
         let runs = [run(0, 0, 1, 2), run(0, 4, 5, 2), run(1, 0, 1, 2), run(1, 4, 5, 2), run(2, 0, 5, 2)];
         let starts = [0, 2, 4, 5];
-        let (mut parent, mut out) = (Vec::new(), Vec::new());
-        connect(&runs, &starts, &mut parent, &mut out);
+        let (mut scratch, mut out) = (Scratch::default(), Vec::new());
+        connect(&runs, &starts, &mut scratch, &mut out);
         assert_eq!(out.len(), 1);
         assert_eq!(out[0].area, 9);
     }
