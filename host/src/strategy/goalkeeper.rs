@@ -6,7 +6,9 @@
 //! shadow part of it, and the goalie bisects the widest part they leave open (section 4: the
 //! goalkeeper and the defenders cover different angles). A slow ball in our box it clears, away
 //! from our goal; a ball already behind its line, in the goal mouth, it blocks on the line at the
-//! ball (it cannot get behind it, and keeping off it would leave its way in open).
+//! ball (it cannot get behind it, and keeping off it would leave its way in open). A ball
+//! pinned between it and an opponent it holds, standing still as a wall: turning to clear it
+//! lets it squeeze past into our goal (the scrums at our goal line).
 
 use super::{Scene, angles};
 use crate::{geom::Vec2, skills::Task};
@@ -55,7 +57,7 @@ impl Default for GoalkeeperConfig {
             clear_speed_m_s: 0.3,
             engage_m: 0.3,
             clear_depth_m: 0.05,
-            pinned_gap_m: 0.0,
+            pinned_gap_m: 0.05,
         }
     }
 }
@@ -288,6 +290,28 @@ mod tests {
         scene_with(Vec2::new(-hx + 0.03, 0.35), Vec2::ZERO, |s| {
             assert!(!matches!(keep(&cfg, s, Vec2::new(-1.28, 0.0), &[]), Keeping::Save { .. }))
         });
+    }
+
+    #[test]
+    fn a_ball_pinned_between_the_goalie_and_an_opponent_is_held_still() {
+        use crate::strategy::tests::scene_full;
+        let cfg = GoalkeeperConfig::default();
+        let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
+        // The ball in our box against the goalie's face, an opponent pushing from upfield: the
+        // goalie stands as a wall (turning to clear it would let it squeeze past).
+        let (me, ball) = (Vec2::new(-hx + 0.09, 0.0), Vec2::new(-hx + 0.19, -0.02));
+        let pusher = Vec2::new(ball.x + 0.1, ball.y);
+        scene_full(ball, Vec2::new(-0.4, 0.0), &[pusher], |s| {
+            assert_eq!(keep(&cfg, s, me, &[]), Keeping::Hold);
+            assert_eq!(Keeping::Hold.task(), Task::Stop);
+        });
+        // With the opponent a robot's length off, the slow ball is cleared as before.
+        scene_full(ball, Vec2::ZERO, &[pusher + Vec2::new(0.15, 0.0)], |s| {
+            assert!(matches!(keep(&cfg, s, me, &[]), Keeping::Clear { .. }));
+        });
+        // And off: never held.
+        let off = GoalkeeperConfig { pinned_gap_m: 0.0, ..cfg };
+        scene_full(ball, Vec2::ZERO, &[pusher], |s| assert_ne!(keep(&off, s, me, &[]), Keeping::Hold));
     }
 
     #[test]
