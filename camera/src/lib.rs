@@ -170,8 +170,28 @@ impl Camera {
     /// The field point at height `h` (m) seen at pixel `px`; `None` when that ray misses the
     /// plane (it points up, or along it).
     pub fn unproject(&self, px: Vec2, h: f32) -> Option<Vec2> {
+        self.on_plane(self.sight_ray_with(&self.rotation_matrix().transpose(), px), h)
+    }
+
+    /// The sight line through every pixel's centre, row by row: directions in the field frame
+    /// for [`Camera::on_plane`] (a renderer keeps them, since undistorting is iterative).
+    /// `on_plane(rays[y · width + x], h)` is `unproject((x + 0.5, y + 0.5), h)` bit for bit.
+    pub fn sight_rays(&self) -> Vec<Vec3> {
+        let to_field = self.rotation_matrix().transpose();
+        (0..self.height)
+            .flat_map(|y| (0..self.width).map(move |x| Vec2::new(x as f32 + 0.5, y as f32 + 0.5)))
+            .map(|px| self.sight_ray_with(&to_field, px))
+            .collect()
+    }
+
+    fn sight_ray_with(&self, to_field: &Mat3, px: Vec2) -> Vec3 {
         let n = self.undistort(Vec2::new((px.x - self.cx) / self.fx, (px.y - self.cy) / self.fy));
-        let ray = self.rotation_matrix().transpose() * Vec3::new(n.x, n.y, 1.0);
+        *to_field * Vec3::new(n.x, n.y, 1.0)
+    }
+
+    /// Where the sight line `ray` (a direction from [`Camera::sight_rays`]) meets the plane at
+    /// height `h` (m); `None` when it misses it.
+    pub fn on_plane(&self, ray: Vec3, h: f32) -> Option<Vec2> {
         let o = Vec3::from(self.position);
         if ray.z.abs() < 1e-9 {
             return None;

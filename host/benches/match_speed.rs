@@ -3,7 +3,8 @@
 //! rapier2d at 240 Hz, the `chaser` team and the referee), on one core.
 //!
 //! `cargo bench -p host --bench match_speed` (a bench binary: it prints the figure; the
-//! target is at least 200x).
+//! target is at least 200x). `PIXELS=1` plays it through the whole pixel pipeline instead
+//! (each camera frame rendered, then our vision on it; target at least 50x).
 
 use std::time::Instant;
 
@@ -18,6 +19,7 @@ fn main() {
     let quick = !std::env::args().any(|a| a == "--bench");
     let half_s = if quick { 2.0 } else { 60.0 };
     let runs = if quick { 1 } else { 5 };
+    let pixels = std::env::var("PIXELS").is_ok_and(|v| v == "1");
     let mut factors = Vec::new();
     for seed in 0..runs {
         let rules = RefereeConfig { half_duration_s: half_s, ..demo::match_rules() };
@@ -28,6 +30,9 @@ fn main() {
         )
         .with_opponent(Opponent::Chaser)
         .with_referee(rules);
+        if pixels {
+            lp = lp.with_pixel_vision(sim::render::RenderConfig::default());
+        }
         let started = Instant::now();
         lp.run_until(f64::INFINITY);
         let wall = started.elapsed().as_secs_f64();
@@ -37,7 +42,8 @@ fn main() {
     }
     factors.sort_by(f64::total_cmp);
     let median = factors[factors.len() / 2];
+    let (what, target) = if pixels { ("through pixels", 50) } else { ("on detections", 200) };
     println!(
-        "5 v 5 vs chaser, brain in the loop: median {median:.0}x real time over {runs} matches (target 200x)"
+        "5 v 5 vs chaser, brain in the loop, {what}: median {median:.0}x real time over {runs} matches (target {target}x)"
     );
 }

@@ -8,14 +8,15 @@ use camera::{
 };
 use glam::{Vec2, Vec3};
 use proto::msg::TeamColor;
-use rand::RngExt;
-use rand_pcg::Pcg64;
+use rand::{Rng, SeedableRng};
+use rand_pcg::{Pcg64, Pcg64Mcg};
 use rapier2d::prelude::Vector;
 
-use crate::{
-    BallState, FieldGeometry, RobotState, SimConfig,
-    robot::{covers, to_body},
-};
+use crate::{BallState, FieldGeometry, RobotState, SimConfig, robot::covers};
+
+/// The seed of the pixel noise drawn once per renderer (which part of it a frame gets is the
+/// renderer's stream's draw).
+const NOISE_SEED: u64 = 0x5EED_0FC0_FFEE;
 
 /// How frames are rendered.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,7 +66,24 @@ pub struct RenderedFrame {
 pub struct Renderer {
     config: RenderConfig,
     light: Vec<f32>,
+    /// Each pixel's sight line (undistorted once).
+    rays: Vec<Vec3>,
+    /// Where each pixel's sight line meets the plane at a height, per height drawn so far
+    /// (the ball's centre, the robots' tops): worked out on first use; NaN where it misses.
+    planes: Vec<(f32, Vec<Vec2>)>,
     background: Vec<u8>,
+    /// Pixel noise, drawn once: each byte's offset as what to add and what to take away
+    /// (saturating), twice a frame's length; each frame takes a frame's length of it from a
+    /// place its own random draw picks.
+    noise_add: Vec<u8>,
+    noise_sub: Vec<u8>,
+}
+
+/// A colour's YUV at full light, U and V about 128: under light `k` (no channel saturating)
+/// the pixel is `k` times it, about 128 — what [`to_yuv`] gives, up to rounding.
+fn yuv_at_full_light(rgb: [u8; 3]) -> [f32; 3] {
+    let [r, g, b] = rgb.map(f32::from);
+    [0.299 * r + 0.587 * g + 0.114 * b, -0.169 * r - 0.331 * g + 0.5 * b, 0.5 * r - 0.419 * g - 0.081 * b]
 }
 
 fn to_yuv(rgb: [u8; 3], k: f32) -> (u8, u8, u8) {
@@ -79,10 +97,35 @@ fn to_yuv(rgb: [u8; 3], k: f32) -> (u8, u8, u8) {
 
 /// Writes one pixel's YUV into a YUYV buffer of width `w` (its pair shares U and V).
 fn put(buf: &mut [u8], w: usize, x: usize, y: usize, (yy, u, v): (u8, u8, u8)) {
+    put_noisy(buf, &Noise::NONE, w, x, y, (yy, u, v));
+}
+
+/// A frame's pixel noise: what to add to each byte and what to take away, saturating.
+struct Noise<'a> {
+    add: &'a [u8],
+    sub: &'a [u8],
+}
+
+impl Noise<'_> {
+    const NONE: Noise<'static> = Noise { add: &[], sub: &[] };
+
+    /// Byte `i` of value `v`, noisy.
+    #[inline]
+    fn at(&self, i: usize, v: u8) -> u8 {
+        match (self.add.get(i), self.sub.get(i)) {
+            (Some(&a), Some(&s)) => v.saturating_add(a).saturating_sub(s),
+            _ => v,
+        }
+    }
+}
+
+/// [`put`], with the frame's noise on each byte written (as if added to the whole frame after).
+fn put_noisy(buf: &mut [u8], noise: &Noise<'_>, w: usize, x: usize, y: usize, (yy, u, v): (u8, u8, u8)) {
     let pair = (y * w + (x & !1)) * 2;
-    buf[pair + if x & 1 == 0 { 0 } else { 2 }] = yy;
-    buf[pair + 1] = u;
-    buf[pair + 3] = v;
+    let luma = pair + if x & 1 == 0 { 0 } else { 2 };
+    buf[luma] = noise.at(luma, yy);
+    buf[pair + 1] = noise.at(pair + 1, u);
+    buf[pair + 3] = noise.at(pair + 3, v);
 }
 
 impl Renderer {
@@ -99,16 +142,28 @@ impl Renderer {
                 config.light_centre + (config.light_corner - config.light_centre) * q
             })
             .collect();
+        let rays = cam.sight_rays();
         let mut background = vec![0; w * h * 2];
         for (i, &k) in light.iter().enumerate() {
-            let px = Vec2::new((i % w) as f32 + 0.5, (i / w) as f32 + 0.5);
             let on_field = cam
-                .unproject(px, 0.0)
+                .on_plane(rays[i], 0.0)
                 .is_some_and(|p| field.contains(p.x, p.y) || field.goal_side(p.x, p.y).is_some());
             let rgb = if on_field { CARPET_RGB } else { WHITE_RGB };
             put(&mut background, w, i % w, i / w, to_yuv(rgb, k));
         }
-        Self { config, light, background }
+        // Uniform over −noise..=noise, from a random byte (its 256 values split as evenly as
+        // 2·noise + 1 allow).
+        let n = i32::from(config.noise);
+        let mut draw = Pcg64Mcg::seed_from_u64(NOISE_SEED);
+        let (mut noise_add, mut noise_sub) = (Vec::with_capacity(4 * w * h), Vec::with_capacity(4 * w * h));
+        while noise_add.len() < 4 * w * h {
+            for b in draw.next_u64().to_le_bytes() {
+                let d = i32::from(b) * (2 * n + 1) / 256 - n;
+                noise_add.push(d.max(0) as u8);
+                noise_sub.push((-d).max(0) as u8);
+            }
+        }
+        Self { config, light, rays, planes: Vec::new(), background, noise_add, noise_sub }
     }
 
     /// The configuration.
@@ -118,16 +173,29 @@ impl Renderer {
 
     /// Paints every pixel whose sight line meets the plane at height `h` inside `inside`, which
     /// spans at most `extent` (m) around `centre`.
+    /// Where every pixel's sight line meets the plane at height `h`, kept from first use.
+    fn plane(&mut self, h: f32) {
+        if !self.planes.iter().any(|(k, _)| k.to_bits() == h.to_bits()) {
+            let cam = self.config.camera;
+            let points = self.rays.iter().map(|&r| cam.on_plane(r, h).unwrap_or(Vec2::NAN)).collect();
+            self.planes.push((h, points));
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
     fn fill(
         &self,
         buf: &mut [u8],
+        noise: &Noise<'_>,
         centre: Vec2,
         extent: f32,
         h: f32,
         rgb: [u8; 3],
         inside: impl Fn(Vec2) -> bool,
     ) {
-        let cam = &self.config.camera;
+        let cam = self.config.camera;
+        // Made by `plane` before the frame.
+        let Some((_, plane)) = self.planes.iter().find(|(k, _)| k.to_bits() == h.to_bits()) else { return };
         let corners = [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)]
             .map(|(a, b)| cam.project(Vec3::new(centre.x + a * extent, centre.y + b * extent, h)));
         let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
@@ -139,13 +207,28 @@ impl Renderer {
         let (x0, x1) = (clamp(x0 - 1.0, cam.width), clamp(x1 + 2.0, cam.width));
         let (y0, y1) = (clamp(y0 - 1.0, cam.height), clamp(y1 + 2.0, cam.height));
         let w = cam.width as usize;
-        for y in y0..y1 {
-            for x in x0..x1 {
-                let Some(p) = cam.unproject(Vec2::new(x as f32 + 0.5, y as f32 + 0.5), h) else { continue };
-                if inside(p) {
-                    let (x, y) = (x as usize, y as usize);
-                    put(buf, w, x, y, to_yuv(rgb, self.light[y * w + x]));
-                }
+        // Colours no channel of which saturates under the brightest light take the linear way.
+        let brightest = self.config.light_centre.max(self.config.light_corner);
+        let linear = rgb.iter().all(|&c| f32::from(c) * brightest <= 255.0).then(|| yuv_at_full_light(rgb));
+        let shade = |k: f32| match linear {
+            Some([yy, u, v]) => (
+                (yy * k).clamp(0.0, 255.0) as u8,
+                (u * k + 128.0).clamp(0.0, 255.0) as u8,
+                (v * k + 128.0).clamp(0.0, 255.0) as u8,
+            ),
+            None => to_yuv(rgb, k),
+        };
+        // Every shape is convex (a disc, a square), and so is each row's run of it: found from
+        // both ends, then painted without a test a pixel.
+        for y in y0 as usize..y1 as usize {
+            let hit = |x: &u32| {
+                let p = plane[y * w + *x as usize];
+                !p.x.is_nan() && inside(p)
+            };
+            let Some(first) = (x0..x1).find(hit) else { continue };
+            let last = (first..x1).rev().find(hit).unwrap_or(first);
+            for x in first as usize..=last as usize {
+                put_noisy(buf, noise, w, x, y, shade(self.light[y * w + x]));
             }
         }
     }
@@ -153,7 +236,7 @@ impl Renderer {
     /// A frame of the ball and the robots (true states), exposed at `t_s`.
     /// Sizes come from `config` (ball radius, robot size and height).
     pub fn render(
-        &self,
+        &mut self,
         ball: &BallState,
         robots: &[RobotState],
         config: &SimConfig,
@@ -162,10 +245,32 @@ impl Renderer {
     ) -> RenderedFrame {
         let (ball_radius, robot_half_size, robot_height) =
             (config.ball.radius, config.robot.model.half_size_m, config.robot.model.height_m);
-        let mut buf = self.background.clone();
+        self.plane(ball_radius);
+        self.plane(robot_height);
+        // The frame's noise: one draw of the renderer's own stream picks where in the noise
+        // drawn once it lies. The empty field goes in with it, in one pass; each object's
+        // pixels get theirs as they are painted.
+        let len = self.background.len();
+        let noise = if self.config.noise > 0 {
+            let at = (rng.next_u64() % (self.noise_add.len() - len + 1) as u64) as usize;
+            Noise { add: &self.noise_add[at..at + len], sub: &self.noise_sub[at..at + len] }
+        } else {
+            Noise::NONE
+        };
+        let mut buf: Vec<u8> = if self.config.noise > 0 {
+            self.background
+                .iter()
+                .zip(noise.add)
+                .zip(noise.sub)
+                .map(|((&v, &a), &s)| v.saturating_add(a).saturating_sub(s))
+                .collect()
+        } else {
+            self.background.clone()
+        };
+        let noise = &noise;
         let b = Vec2::new(ball.x, ball.y);
         let r2 = ball_radius * ball_radius;
-        self.fill(&mut buf, b, ball_radius, ball_radius, ColorClass::Orange.rgb(), |p| {
+        self.fill(&mut buf, noise, b, ball_radius, ball_radius, ColorClass::Orange.rgb(), |p| {
             (p - b).length_squared() <= r2
         });
         let p = self.config.pattern;
@@ -173,30 +278,28 @@ impl Renderer {
             let c = Vec2::new(r.x, r.y);
             let (s, co) = r.heading.sin_cos();
             let h = robot_height;
-            self.fill(&mut buf, c, robot_half_size * 1.5, h, ROBOT_TOP_RGB, |q| {
-                // The body-frame helpers speak rapier's vector type.
-                covers(&config.robot, to_body(Vector::new(c.x, c.y), r.heading, Vector::new(q.x, q.y)))
+            // The rotated square's extent along x and y (the fill adds a pixel's margin).
+            let extent = robot_half_size * (co.abs() + s.abs());
+            self.fill(&mut buf, noise, c, extent, h, ROBOT_TOP_RGB, |q| {
+                // `robot::to_body` with the heading's sine and cosine worked out once.
+                let d = q - c;
+                covers(&config.robot, Vector::new(co * d.x + s * d.y, -s * d.x + co * d.y))
             });
             let team = if r.team == TeamColor::Yellow { ColorClass::Yellow } else { ColorClass::Blue };
             let mr2 = p.marker_radius * p.marker_radius;
-            self.fill(&mut buf, c, p.marker_radius, h, team.rgb(), |q| (q - c).length_squared() <= mr2);
+            self.fill(&mut buf, noise, c, p.marker_radius, h, team.rgb(), |q| {
+                (q - c).length_squared() <= mr2
+            });
             if r.team == self.config.patterned_team {
                 let (left, right) = Pattern::patches(r.id);
                 let pr2 = p.patch_radius * p.patch_radius;
                 for (class, side) in [(left, 1.0f32), (right, -1.0)] {
                     let o = Vec2::new(p.patch_offset.x, side * p.patch_offset.y);
                     let centre = c + Vec2::new(co * o.x - s * o.y, s * o.x + co * o.y);
-                    self.fill(&mut buf, centre, p.patch_radius, h, class.rgb(), |q| {
+                    self.fill(&mut buf, noise, centre, p.patch_radius, h, class.rgb(), |q| {
                         (q - centre).length_squared() <= pr2
                     });
                 }
-            }
-        }
-        let n = i16::from(self.config.noise);
-        if n > 0 {
-            for v in &mut buf {
-                let d = rng.random_range(-n..=n);
-                *v = (i16::from(*v) + d).clamp(0, 255) as u8;
             }
         }
         let cam = self.config.camera;

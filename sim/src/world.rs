@@ -410,10 +410,13 @@ impl Sim {
         let now = self.time();
         self.detect_touches(now);
         if self.camera.exposes_at(now) {
-            if let Some(r) = &self.renderer {
+            if self.renderer.is_some() {
                 let robots: Vec<RobotState> = self.robots().collect();
-                let frame = r.render(&self.ball(), &robots, &self.config, now, &mut self.render_rng);
-                self.rendered.push_back((now + self.config.camera.latency_s, frame));
+                let ball = self.ball();
+                if let Some(r) = self.renderer.as_mut() {
+                    let frame = r.render(&ball, &robots, &self.config, now, &mut self.render_rng);
+                    self.rendered.push_back((now + self.config.camera.latency_s, frame));
+                }
             }
             let truth = self.truth_frame();
             self.camera.expose(truth, now, &mut self.camera_rng);

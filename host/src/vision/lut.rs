@@ -3,10 +3,10 @@
 //! AND of its Y, U and V entries, and the first class in priority order wins.
 //!
 //! For YUYV frames, where a pair of pixels shares its U and V, a 64 KiB table gives the pair's
-//! U·V mask in one lookup; and two rectangles of the U·V plane that hold no class, worked out
-//! when the tables are built (the widest around the neutral colours, where carpet, lines and
-//! walls lie), let a block of 16 pairs be shown to hold no class at all with a few vector
-//! compares: [`ColorLut::block_may_classify`]. A block that may hold a class is classified
+//! U·V mask in one lookup; and a rectangle of the U·V plane that holds no class, worked out
+//! when the tables are built (the one around the neutral colours, where carpet, lines and
+//! walls lie, that covers most of them), lets a block of 16 pairs be shown to hold no class at
+//! all with a few vector compares: [`ColorLut::block_may_classify`]. A block that may hold a class is classified
 //! pixel by pixel, so the rectangles change the speed, never the result.
 
 use camera::pattern::ColorClass;
@@ -110,9 +110,10 @@ pub struct ColorLut {
     first: [u8; 64],
     /// `u[u] & v[v]` at `u << 8 | v`.
     uv: Box<[u8]>,
-    /// Two classless rectangles of the U·V plane, each as its first and last (U, V) repeated
-    /// over 8 pairs: the layout of a pair's U and V bytes side by side.
-    empty: [(wide::u8x16, wide::u8x16); 2],
+    /// A classless rectangle of the U·V plane as its first and last (U, V) repeated over 8
+    /// pairs: the layout of a pair's U and V bytes side by side (255, 0 when there is none:
+    /// no byte lies between).
+    empty: (wide::u8x16, wide::u8x16),
 }
 
 impl ColorLut {
@@ -127,7 +128,7 @@ impl ColorLut {
             v: [0; 256],
             first: [NONE; 64],
             uv: vec![0; 1 << 16].into_boxed_slice(),
-            empty: [(wide::u8x16::splat(255), wide::u8x16::ZERO); 2],
+            empty: (wide::u8x16::splat(255), wide::u8x16::ZERO),
         };
         for c in ColorClass::ALL {
             let t = cal.get(c).ok_or(CalibrationError::Missing(c.name()))?;
@@ -151,21 +152,19 @@ impl ColorLut {
         for (i, m) in lut.uv.iter_mut().enumerate() {
             *m = lut.u[i >> 8] & lut.v[i & 0xFF];
         }
-        for (slot, rect) in lut.empty.iter_mut().zip(empty_rectangles(&lut.uv)) {
-            if let Some([u0, u1, v0, v1]) = rect {
-                let (first, last) = ([u0, v0].repeat(8), [u1, v1].repeat(8));
-                let (mut a, mut b) = ([0u8; 16], [0u8; 16]);
-                a.copy_from_slice(&first);
-                b.copy_from_slice(&last);
-                *slot = (wide::u8x16::from(a), wide::u8x16::from(b));
-            }
+        if let Some([u0, u1, v0, v1]) = empty_rectangle(&lut.uv) {
+            let (first, last) = ([u0, v0].repeat(8), [u1, v1].repeat(8));
+            let (mut a, mut b) = ([0u8; 16], [0u8; 16]);
+            a.copy_from_slice(&first);
+            b.copy_from_slice(&last);
+            lut.empty = (wide::u8x16::from(a), wide::u8x16::from(b));
         }
         Ok(lut)
     }
 
     /// Whether any pixel of a block of [`BLOCK_PAIRS`] YUYV pairs can be of a class: `false`
-    /// means every one is of none (each pair's U and V lie in a classless rectangle). The U and
-    /// V bytes are packed side by side into two vector registers, a few compares each, no
+    /// means every one is of none (each pair's U and V lie in the classless rectangle). The U
+    /// and V bytes are packed side by side into two vector registers, a few compares each, no
     /// branch.
     #[inline]
     pub fn block_may_classify(&self, block: &[u8; 4 * BLOCK_PAIRS]) -> bool {
@@ -176,16 +175,13 @@ impl ColorLut {
             // Each pair as two u16 (Y0 U, Y1 V): the high bytes are U and V.
             bytemuck::cast::<u16x8, i16x8>(bytemuck::cast::<[u8; 16], u16x8>(bytes) >> 8)
         };
+        let (first, last) = self.empty;
         let mut open = u16x8::ZERO;
         for uv in [u8x16::narrow_i16x8(load(0), load(1)), u8x16::narrow_i16x8(load(2), load(3))] {
-            let mut classless = u16x8::ZERO;
-            for (first, last) in self.empty {
-                // first <= byte <= last: both saturating differences zero; a pair (U, V as one
-                // u16) is inside when both its bytes are.
-                let inside = (first.saturating_sub(uv) | uv.saturating_sub(last)).simd_eq(u8x16::ZERO);
-                classless |= bytemuck::cast::<u8x16, u16x8>(inside).simd_eq(u16x8::MAX);
-            }
-            open |= classless.simd_eq(u16x8::ZERO);
+            // first <= byte <= last: both saturating differences zero; a pair (U, V as one u16)
+            // is inside when both its bytes are.
+            let inside = (first.saturating_sub(uv) | uv.saturating_sub(last)).simd_eq(u8x16::ZERO);
+            open |= bytemuck::cast::<u8x16, u16x8>(inside).simd_eq(u16x8::MAX).simd_eq(u16x8::ZERO);
         }
         open.any()
     }
@@ -209,17 +205,17 @@ impl ColorLut {
     }
 }
 
-/// Two rectangles `[u0, u1, v0, v1]` (inclusive) of the U·V plane where the mask table `uv`
-/// holds no class, both through the neutral point (128, 128) where greys, white lines and a
-/// carpet's dull colour lie: of all the rectangles there that reach as far as they can, the
-/// one covering the most of the neighbourhood within [`NEUTRAL_REACH`] of it, and then the
-/// one covering the most of what the first leaves. `None` where the neutral point is of a
-/// class itself.
-fn empty_rectangles(uv: &[u8]) -> [Option<[u8; 4]>; 2] {
+/// A rectangle `[u0, u1, v0, v1]` (inclusive) of the U·V plane where the mask table `uv` holds
+/// no class, through the neutral point (128, 128) where greys, white lines and a carpet's dull
+/// colour lie: of all the rectangles there that reach as far as they can, the one covering the
+/// most of the neighbourhood within [`NEUTRAL_REACH`] of it. `None` where the neutral point is
+/// of a class itself. (A second rectangle, for what the first leaves, was tried: on the
+/// simulator's frames it passed over no more blocks and doubled the test's time.)
+fn empty_rectangle(uv: &[u8]) -> Option<[u8; 4]> {
     const C: usize = 128;
     let free = |u: usize, v: usize| uv[u << 8 | v] == 0;
     if !free(C, C) {
-        return [None, None];
+        return None;
     }
     // Per U column, the classless V interval through the neutral V.
     let reach = |u: usize| {
@@ -231,16 +227,11 @@ fn empty_rectangles(uv: &[u8]) -> [Option<[u8; 4]>; 2] {
         Some((lo, hi))
     };
     let columns: Vec<Option<(usize, usize)>> = (0..256).map(reach).collect();
-    // Cells of `a` ∩ `b`, inclusive bounds.
-    let overlap = |a: [usize; 4], b: [usize; 4]| {
-        let side = |lo: usize, hi: usize| (hi + 1).saturating_sub(lo);
-        side(a[0].max(b[0]), a[1].min(b[1])) * side(a[2].max(b[2]), a[3].min(b[3]))
-    };
+    // What `r` covers of the neutral neighbourhood, in cells.
     let window = [C - NEUTRAL_REACH, C + NEUTRAL_REACH, C - NEUTRAL_REACH, C + NEUTRAL_REACH];
-    // What `r` covers of the neutral neighbourhood that `other` does not.
-    let near = |r: [usize; 4], other: Option<[usize; 4]>| {
-        let own = overlap(r, window);
-        own - other.map_or(0, |o| overlap(overlap_rect(r, o), window))
+    let near = |r: [usize; 4]| {
+        let side = |lo: usize, hi: usize| (hi + 1).saturating_sub(lo);
+        side(r[0].max(window[0]), r[1].min(window[1])) * side(r[2].max(window[2]), r[3].min(window[3]))
     };
     // Every U extent through the neutral U, with the V extent its columns all allow.
     let mut candidates = Vec::new();
@@ -254,16 +245,7 @@ fn empty_rectangles(uv: &[u8]) -> [Option<[u8; 4]>; 2] {
             }
         }
     }
-    let best = |other: Option<[usize; 4]>| candidates.iter().copied().max_by_key(|&r| near(r, other));
-    let first = best(None);
-    let second = best(first);
-    let cast = |r: Option<[usize; 4]>| r.map(|r| r.map(|x| x as u8));
-    [cast(first), cast(second)]
-}
-
-/// `a` ∩ `b` as a rectangle (empty ones come out with a first bound past the last).
-fn overlap_rect(a: [usize; 4], b: [usize; 4]) -> [usize; 4] {
-    [a[0].max(b[0]), a[1].min(b[1]), a[2].max(b[2]), a[3].min(b[3])]
+    candidates.into_iter().max_by_key(|&r| near(r)).map(|r| r.map(|x| x as u8))
 }
 
 /// How far from the neutral point (128, 128), in U and V, the classless rectangles are chosen
@@ -322,9 +304,10 @@ mod tests {
     #[test]
     fn the_classless_rectangles_hold_no_class_and_the_carpet() {
         let lut = ColorLut::new(&ColorCalibration::parse(SIM_CALIBRATION).expect("parses")).expect("builds");
-        let rects = empty_rectangles(&lut.uv);
-        for r in rects {
-            let [u0, u1, v0, v1] = r.expect("two rectangles around the neutral point");
+        let rect = empty_rectangle(&lut.uv).expect("a rectangle around the neutral point");
+        {
+            let [u0, u1, v0, v1] = rect;
+            let r = rect;
             for u in u0..=u1 {
                 for v in v0..=v1 {
                     assert_eq!(lut.uv_mask(u, v), 0, "({u}, {v}) in {r:?} holds a class");
@@ -337,7 +320,7 @@ mod tests {
             let s = |x: u8| (f32::from(x) * light) as u8;
             let (_, u, v) = rgb_to_yuv(s(r), s(g), s(b));
             assert!(
-                rects.iter().flatten().any(|q| q[0] <= u && u <= q[1] && q[2] <= v && v <= q[3]),
+                rect[0] <= u && u <= rect[1] && rect[2] <= v && v <= rect[3],
                 "carpet ({u}, {v}) at {light}"
             );
         }
@@ -346,7 +329,7 @@ mod tests {
             .replace("[orange]\ny = [70, 157]\nu = [41, 91]", "[orange]\ny = [70, 157]\nu = [41, 140]");
         let grey = grey.replace("v = [170, 218]", "v = [100, 218]");
         let lut = ColorLut::new(&ColorCalibration::parse(&grey).expect("parses")).expect("builds");
-        assert_eq!(empty_rectangles(&lut.uv), [None, None]);
+        assert_eq!(empty_rectangle(&lut.uv), None);
         let block = [128u8; 64];
         assert!(lut.block_may_classify(&block));
     }
