@@ -308,6 +308,8 @@ impl GameCommand {
 
 /// The state of the game, from whichever referee is there (the simulator's today).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[repr(C)]
 pub struct GameState {
     /// Goals of the yellow team.
@@ -321,6 +323,7 @@ pub struct GameState {
     /// The team a restart (a kickoff) is for: 0 none, 1 yellow, 2 blue.
     pub for_team: u8,
     /// Zero; keeps the layout free of padding.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub reserved: [u8; 1],
 }
 

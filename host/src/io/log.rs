@@ -97,7 +97,7 @@ struct BallMsg {
 
 #[derive(Debug, Serialize, Deserialize)]
 struct RobotMsg {
-    team: Team,
+    team: TeamColor,
     id: Option<u8>,
     x: f64,
     y: f64,
@@ -111,7 +111,7 @@ impl DetectionsMsg {
             .robots()
             .iter()
             .map(|r| RobotMsg {
-                team: if r.is(TeamColor::Blue) { Team::Blue } else { Team::Yellow },
+                team: r.team().unwrap_or_default(),
                 id: r.id(),
                 x: r.x_m.into(),
                 y: r.y_m.into(),
@@ -131,57 +131,12 @@ impl DetectionsMsg {
             f.set_ball(BallDetection { x_m: b.x as f32, y_m: b.y as f32, confidence: b.confidence as f32 });
         }
         for r in &self.robots {
-            let team = match r.team {
-                Team::Yellow => TeamColor::Yellow,
-                Team::Blue => TeamColor::Blue,
-            };
-            let mut d = RobotDetection::new(team, r.x as f32, r.y as f32, r.id, r.heading.map(|h| h as f32));
+            let mut d =
+                RobotDetection::new(r.team, r.x as f32, r.y as f32, r.id, r.heading.map(|h| h as f32));
             d.confidence = r.confidence as f32;
             f.push_robot(d);
         }
         f
-    }
-}
-
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-enum Team {
-    Yellow,
-    Blue,
-}
-
-/// A game state as logged.
-#[derive(Debug, Serialize, Deserialize)]
-struct GameMsg {
-    command: u8,
-    goals_yellow: u16,
-    goals_blue: u16,
-    yellow_attacks: i8,
-    for_team: u8,
-}
-
-impl From<&GameState> for GameMsg {
-    fn from(g: &GameState) -> Self {
-        Self {
-            command: g.command,
-            goals_yellow: g.goals_yellow,
-            goals_blue: g.goals_blue,
-            yellow_attacks: g.yellow_attacks,
-            for_team: g.for_team,
-        }
-    }
-}
-
-impl From<&GameMsg> for GameState {
-    fn from(g: &GameMsg) -> Self {
-        Self {
-            command: g.command,
-            goals_yellow: g.goals_yellow,
-            goals_blue: g.goals_blue,
-            yellow_attacks: g.yellow_attacks,
-            for_team: g.for_team,
-            ..Self::RUNNING
-        }
     }
 }
 
@@ -348,7 +303,7 @@ impl MatchLog {
     pub fn tick(&mut self, input: &TickInput, brain: &Brain) -> Result<(), LogError> {
         let t = input.t_s();
         if self.last_game != Some(input.game) {
-            self.write(4, t, &GameMsg::from(&input.game))?;
+            self.write(4, t, &input.game)?;
             self.last_game = Some(input.game);
         }
         self.write(0, t, &DetectionsMsg::of(&input.frame, input.received_s))?;
@@ -532,8 +487,7 @@ impl LoggedMatch {
                     };
                     match topic {
                         topics::GAME => {
-                            let g: GameMsg = serde_json::from_slice(&data).map_err(|e| bad(e.to_string()))?;
-                            game = Some(GameState::from(&g));
+                            game = Some(serde_json::from_slice(&data).map_err(|e| bad(e.to_string()))?);
                         }
                         topics::DETECTIONS => {
                             let d: DetectionsMsg =
