@@ -62,8 +62,9 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
     assert_eq!(names.get(topics::DETECTIONS).map(String::as_str), Some("cmunited.DetectionFrame"));
     assert_eq!(names.get(topics::COMMANDS).map(String::as_str), Some("cmunited.CommandSet"));
     assert_eq!(names.get(topics::GAME).map(String::as_str), Some("cmunited.GameState"));
+    assert_eq!(names.get(topics::TEAM).map(String::as_str), Some("cmunited.Team"));
     let mut count: BTreeMap<String, usize> = BTreeMap::new();
-    let mut balls = 0;
+    let (mut balls, mut actions) = (0, 0);
     for m in mcap::MessageStream::new(&bytes).expect("messages") {
         let m = m.expect("a message");
         assert_eq!(m.channel.message_encoding, "json");
@@ -77,6 +78,17 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
                     >= 4
             );
         }
+        if m.channel.topic == topics::TEAM {
+            // Five roles, one goalkeeper; an action with Table 1's value when one is chosen.
+            let roles = v["roles"].as_array().expect("roles");
+            assert_eq!(roles.len(), 5, "{v}");
+            assert_eq!(roles.iter().filter(|r| r["role"] == "goalkeeper").count(), 1, "{v}");
+            if let Some(a) = v["action"].as_object() {
+                actions += 1;
+                let value = a.get("value").and_then(serde_json::Value::as_f64).expect("a value");
+                assert!(value.is_finite() && value >= 0.0, "{v}");
+            }
+        }
         *count.entry(m.channel.topic.clone()).or_default() += 1;
     }
     // 6 s of play at 60 Hz.
@@ -85,12 +97,14 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
     assert_eq!(count.get(topics::DETECTIONS), Some(&frames));
     assert_eq!(count.get(topics::COMMANDS), Some(&frames));
     assert_eq!(count.get(topics::EVENTS), Some(&1));
+    assert_eq!(count.get(topics::TEAM), Some(&frames));
+    assert!(actions > frames / 2, "an action chosen in {actions} of {frames} ticks");
     // The game changes at half time at least (the ends change).
     assert!(games >= 2, "{games} game states");
     assert_eq!(count.get(topics::GAME), Some(&games));
     assert!(balls > frames * 9 / 10, "the ball in {balls} of {frames} scenes");
     let stats = summary.stats.expect("statistics");
-    assert_eq!(stats.message_count, 3 * frames as u64 + games as u64 + 1);
+    assert_eq!(stats.message_count, 4 * frames as u64 + games as u64 + 1);
 
     // Never written over: the same path again is refused, the log unchanged.
     match MatchLog::create(&path, &BrainConfig::default()) {

@@ -22,7 +22,14 @@ use proto::msg::{
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
-use crate::{BrainConfig, brain::Brain, filter::ball::Trajectory, runtime::TickInput, world::WorldModel};
+use crate::{
+    BrainConfig,
+    brain::Brain,
+    filter::ball::Trajectory,
+    runtime::TickInput,
+    strategy::{Team, action_selection::Choice},
+    world::WorldModel,
+};
 
 /// Why a log could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -73,6 +80,9 @@ pub mod topics {
     pub const EVENTS: &str = "/events";
     /// The game state (JSON, schema `cmunited.GameState`), logged when it changes.
     pub const GAME: &str = "/game";
+    /// The team's plan (JSON, schema `cmunited.Team`): each robot's role, the chosen action
+    /// with Table 1's chances, time and value, the passive attackers' places (field frame).
+    pub const TEAM: &str = "/team";
     /// The metadata record that holds the brain's configuration (TOML) and the build.
     pub const BRAIN_METADATA: &str = "brain";
 }
@@ -191,7 +201,7 @@ impl CommandsMsg {
 pub struct MatchLog {
     path: PathBuf,
     writer: Option<mcap::Writer<BufWriter<File>>>,
-    channels: [u16; 5],
+    channels: [u16; 6],
     sequence: u32,
     last_game: Option<GameState>,
 }
@@ -263,6 +273,7 @@ impl MatchLog {
                 "cmunited.GameState",
                 &["command", "goals_yellow", "goals_blue", "yellow_attacks", "for_team"],
             )?,
+            channel(topics::TEAM, "cmunited.Team", &["roles", "action", "places"])?,
         ];
         let config = brain.to_toml().map_err(|e| io(&e))?;
         let metadata = BTreeMap::from([
@@ -310,7 +321,9 @@ impl MatchLog {
         let us = brain.config().team;
         let world = brain.world();
         let path = world.ball_trajectory(0.5, 0.02);
-        self.scene(t, world, us, input.game.attack_sign(us).unwrap_or(1.0), path.as_ref())?;
+        let sign = input.game.attack_sign(us).unwrap_or(1.0);
+        self.scene(t, world, brain.team(), us, sign, path.as_ref())?;
+        self.write(5, t, &team_message(brain.team(), sign))?;
         self.write(2, t, &CommandsMsg::from(&brain.output().commands))
     }
 
@@ -323,6 +336,7 @@ impl MatchLog {
         &mut self,
         t_s: f64,
         world: &WorldModel,
+        team: &Team,
         us: TeamColor,
         attack_sign: f32,
         path: Option<&Trajectory>,
@@ -340,11 +354,13 @@ impl MatchLog {
                 json!({ "r": 1.0, "g": 0.85, "b": 0.1, "a": 1.0 }),
             )
         };
-        let entity = |id: String, cubes: Vec<Value>, spheres: Vec<Value>, lines: Vec<Value>| {
-            json!({ "timestamp": ts, "frame_id": "field", "id": id, "lifetime": { "sec": 0, "nsec": 0 },
+        let entity =
+            |id: String, cubes: Vec<Value>, spheres: Vec<Value>, lines: Vec<Value>, texts: Vec<Value>| {
+                json!({ "timestamp": ts, "frame_id": "field", "id": id, "lifetime": { "sec": 0, "nsec": 0 },
                     "frame_locked": false, "metadata": [], "arrows": [], "cubes": cubes, "spheres": spheres,
-                    "cylinders": [], "lines": lines, "triangles": [], "texts": [], "models": [] })
-        };
+                    "cylinders": [], "lines": lines, "triangles": [], "texts": texts, "models": [] })
+            };
+        let white = json!({ "r": 1.0, "g": 1.0, "b": 1.0, "a": 1.0 });
         let pose = |x: f32, y: f32, z: f32, heading: f32| {
             json!({ "position": { "x": x, "y": y, "z": z },
                     "orientation": { "x": 0.0, "y": 0.0, "z": (heading / 2.0).sin(), "w": (heading / 2.0).cos() } })
@@ -355,13 +371,19 @@ impl MatchLog {
             .iter()
             .map(|r| {
                 let h = if s > 0.0 { r.heading } else { crate::geom::wrap(r.heading + core::f32::consts::PI) };
-                let cube = json!({ "pose": pose(r.position.x * s, r.position.y * s, 0.06, h), "size": size, "color": ours });
-                entity(format!("ours/{}", r.id), vec![cube], vec![], vec![])
+                let (x, y) = (r.position.x * s, r.position.y * s);
+                let cube = json!({ "pose": pose(x, y, 0.06, h), "size": size, "color": ours });
+                // Its id and role above it.
+                let role = team.role(r.id).map(|r| json!(r));
+                let role = role.as_ref().and_then(Value::as_str).unwrap_or("");
+                let label = json!({ "pose": pose(x, y, 0.2, 0.0), "billboard": true, "font_size": 14.0,
+                                    "scale_invariant": true, "color": white, "text": format!("{} {role}", r.id) });
+                entity(format!("ours/{}", r.id), vec![cube], vec![], vec![], vec![label])
             })
             .collect();
         entities.extend(world.theirs.iter().enumerate().map(|(i, p)| {
             let cube = json!({ "pose": pose(p.x * s, p.y * s, 0.06, 0.0), "size": size, "color": theirs });
-            entity(format!("theirs/{i}"), vec![cube], vec![], vec![])
+            entity(format!("theirs/{i}"), vec![cube], vec![], vec![], vec![])
         }));
         if let Some(b) = world.ball {
             let orange = json!({ "r": 1.0, "g": 0.45, "b": 0.0, "a": 1.0 });
@@ -377,7 +399,7 @@ impl MatchLog {
                 .unwrap_or_default();
             let line = json!({ "type": 0, "pose": pose(0.0, 0.0, 0.0, 0.0), "thickness": 0.005, "scale_invariant": false,
                                "points": points, "color": orange, "colors": [], "indices": [] });
-            entities.push(entity("ball".into(), vec![], vec![ball], vec![line]));
+            entities.push(entity("ball".into(), vec![], vec![ball], vec![line], vec![]));
         }
         self.write(1, t_s, &json!({ "deletions": [], "entities": entities }))
     }
@@ -401,6 +423,28 @@ impl MatchLog {
         }
         Ok(self.path.clone())
     }
+}
+
+/// The `/team` message: roles, the chosen action (with Table 1's row when the decision chose
+/// it), the passive attackers' places, in the field frame (`sign` turns the brain's frame back).
+fn team_message(team: &Team, sign: f32) -> Value {
+    let roles: Vec<Value> = team.roles().map(|(id, r)| json!({ "id": id, "role": r })).collect();
+    let places: Vec<Value> =
+        team.places().map(|(id, p)| json!({ "id": id, "x": p.x * sign, "y": p.y * sign })).collect();
+    let action = team.choice().map(|c| {
+        let mut a = match c {
+            Choice::Shoot { by } => json!({ "kind": "shoot", "by": by }),
+            Choice::Pass { from, to } => json!({ "kind": "pass", "from": from, "to": to }),
+        };
+        if let Some(k) = team.chosen() {
+            a["pr_pass"] = json!(k.pr_pass);
+            a["pr_shoot"] = json!(k.pr_shoot);
+            a["time_s"] = json!(k.time_s);
+            a["value"] = json!(k.value());
+        }
+        a
+    });
+    json!({ "roles": roles, "action": action, "places": places })
 }
 
 /// One tick read back from a log: everything the brain took in, and the commands it sent.

@@ -182,12 +182,31 @@ pub struct Team {
     roles: heapless::Vec<(u8, Role), MAX_ROBOTS>,
     places: heapless::Vec<(u8, Vec2), MAX_ROBOTS>,
     choice: Option<Choice>,
+    /// The chosen action's row of Table 1, when the decision chose it.
+    chosen: Option<action_selection::Candidate>,
 }
 
 impl Team {
     /// The action chosen on the last tick (section 3.3.2), if any.
     pub fn choice(&self) -> Option<Choice> {
         self.choice
+    }
+
+    /// The chosen action with its chances, time and value (Table 1's row), when the
+    /// decision-theoretic selection chose it (not under `no-decision`).
+    pub fn chosen(&self) -> Option<action_selection::Candidate> {
+        self.chosen
+    }
+
+    /// Each robot's role on the last tick.
+    pub fn roles(&self) -> impl Iterator<Item = (u8, Role)> + '_ {
+        self.roles.iter().copied()
+    }
+
+    /// The passive attackers' places on the last tick (SPAR's, or the formation's), brain
+    /// frame, m.
+    pub fn places(&self) -> impl Iterator<Item = (u8, Vec2)> + '_ {
+        self.places.iter().copied()
     }
 
     /// Robot `id`'s role on the last tick.
@@ -218,8 +237,8 @@ impl Team {
             .filter(|(_, r)| **r == Role::Attacker)
             .map(|(b, _)| Attacker { id: b.id, pose: Scene::pose(b) })
             .collect();
-        let choice = self.choose(cfg, scene, &attackers, roles.contains(&Role::Goalkeeper));
-        self.choice = choice;
+        let (choice, chosen) = self.choose(cfg, scene, &attackers, roles.contains(&Role::Goalkeeper));
+        (self.choice, self.chosen) = (choice, chosen);
         // Supporters: the attackers next quickest to the ball (by T̂ to kick it at the goal)
         // contest it too.
         let goal = Vec2::new(scene.field.half_length(), 0.0);
@@ -339,24 +358,25 @@ impl Team {
         scene: &Scene,
         attackers: &[Attacker],
         keeper: bool,
-    ) -> Option<Choice> {
+    ) -> (Option<Choice>, Option<action_selection::Candidate>) {
         if attackers.is_empty() || (keeper && goalkeeper::in_box(&cfg.goalkeeper, scene, scene.ball)) {
-            return None;
+            return (None, None);
         }
         if cfg.variant.decision() {
             let candidates = action_selection::candidates(&cfg.selection, scene, attackers);
-            return action_selection::select(&candidates, self.choice, cfg.selection.keep_bonus)
-                .map(|c| c.choice);
+            let chosen = action_selection::select(&candidates, self.choice, cfg.selection.keep_bonus);
+            return (chosen.map(|c| c.choice), chosen);
         }
         let goal = Vec2::new(scene.field.half_length(), 0.0);
         let time = |a: &Attacker| action_selection::time_to_kick(scene, a.pose, goal);
         let keep = |a: &Attacker| {
             if self.choice == Some(Choice::Shoot { by: a.id }) { 1.0 / cfg.selection.keep_bonus } else { 1.0 }
         };
-        attackers
+        let choice = attackers
             .iter()
             .min_by(|a, b| (time(a) * keep(a)).total_cmp(&(time(b) * keep(b))))
-            .map(|a| Choice::Shoot { by: a.id })
+            .map(|a| Choice::Shoot { by: a.id });
+        (choice, None)
     }
 }
 
