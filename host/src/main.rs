@@ -11,6 +11,9 @@ use clap::{Parser, Subcommand};
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// More diagnostics on stderr: -v notices, -vv details (warnings and errors always).
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    verbose: u8,
 }
 
 #[derive(Debug, Subcommand)]
@@ -262,6 +265,19 @@ enum Seeing {
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
+    let level = match cli.verbose {
+        0 => tracing::Level::WARN,
+        1 => tracing::Level::INFO,
+        2 => tracing::Level::DEBUG,
+        _ => tracing::Level::TRACE,
+    };
+    let colour = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_max_level(level)
+        .with_target(false)
+        .with_ansi(colour)
+        .init();
     let default = Command::Play {
         seed: 0,
         opponent: "chaser".into(),
@@ -437,23 +453,19 @@ fn field_match(a: &MatchArgs) -> Result<()> {
     let flag = stop.clone();
     ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
         .context("cannot watch for Ctrl-C")?;
-    eprintln!(
+    tracing::info!(
         "match: camera {}, radio {port} ({baud} bit/s), {:?} defending the {:?} goal; log {}",
         camera_path.display(),
         brain_config.team,
         side,
         log_path.display()
     );
-    let mut down_reported = false;
     let mut log_error = None;
     let ran = host::runtime::run(&mut source, &mut brain, &game, &mut radio, |input, brain, sent| {
-        match sent {
-            Err(e) if !down_reported => {
-                eprintln!("warning: {e}");
-                down_reported = true;
-            }
-            Ok(_) => down_reported = false,
-            Err(_) => {}
+        // The radio warns once when it goes down and says when it is back; each tick down, a
+        // detail.
+        if let Err(e) = sent {
+            tracing::debug!("tick unsent: {e}");
         }
         // The log is the brain's input, written after the tick (the radio first).
         if log_error.is_none()
@@ -470,7 +482,7 @@ fn field_match(a: &MatchArgs) -> Result<()> {
     // The log is closed whole however the loop ended.
     let closed = log.finish();
     if let Some(e) = log_error {
-        eprintln!("warning: the log stopped early: {e}");
+        tracing::warn!("the log stopped early: {e}");
     }
     println!("log: {}", closed?.display());
     let stats = ran?;
@@ -515,7 +527,7 @@ fn radio_test(
     eprintln!("radio-test on {port}: robots {robots:?}, {speed} m/s forward then back, {each_s} s each");
     while let Some(set) = serial::bench_test(&robots, start.elapsed().as_secs_f64(), each_s, speed, kick) {
         if let Err(e) = radio.send(&set) {
-            eprintln!("warning: {e}");
+            tracing::debug!("tick unsent: {e}");
         }
         std::thread::sleep(std::time::Duration::from_secs_f64(1.0 / 60.0));
     }

@@ -318,6 +318,8 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("ticks 20, frames refused 0, ticks unsent 0"), "{stdout}");
+    // Notices only with -v (warnings always).
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("match: camera"), "quiet by default");
     // The match's log: every tick, whole, and it replays with no difference.
     assert!(stdout.contains(&format!("log: {}", log.display())), "{stdout}");
     let logged = LoggedMatch::read(&log).expect("the match's log");
@@ -332,9 +334,11 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
     )
     .expect("write");
     let (c, l) = (config.to_str().expect("path"), log.to_str().expect("path"));
-    let (out, mut again) = run_reading(&mut master, &["match", "--config", c, "--log", l]);
+    let (out, mut again) = run_reading(&mut master, &["-v", "match", "--config", c, "--log", l]);
     again.extend(drain(&mut master, 0));
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let notices = String::from_utf8_lossy(&out.stderr);
+    assert!(notices.contains("INFO") && notices.contains("match: camera"), "{notices}");
     assert_eq!(again, bytes, "the same bytes as with the flags");
     let _ = std::fs::remove_file(&log);
     // Without a colour from either, no match: the error says where to give one.

@@ -194,6 +194,7 @@ impl SerialRadio {
 
     /// The port failed: closed, and tried again after the back-off.
     fn fail(&mut self, reason: String) {
+        tracing::warn!(port = %self.config.port, "radio down: {reason}; retrying");
         self.port = None;
         self.stats.failures += 1;
         self.backoff = Duration::from_secs_f64(self.config.retry_first_s);
@@ -209,11 +210,13 @@ impl SerialRadio {
         }
         match open_port(&self.config) {
             Ok(p) => {
+                tracing::info!(port = %self.config.port, "radio back");
                 self.port = Some(p);
                 self.stats.reconnects += 1;
                 self.backoff = Duration::from_secs_f64(self.config.retry_first_s);
             }
             Err(e) => {
+                tracing::debug!(port = %self.config.port, "radio still down: {e}");
                 self.backoff = (self.backoff * 2).min(Duration::from_secs_f64(self.config.retry_max_s));
                 self.retry_at = Instant::now() + self.backoff;
                 self.last_error = Some(e.to_string());
