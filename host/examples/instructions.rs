@@ -26,7 +26,7 @@ use sim::{Opponent, SimConfig};
 fn default_match() -> SimLoop {
     let rules = sim::RefereeConfig { half_duration_s: 60.0, ..demo::match_rules() };
     SimLoop::new(SimConfig::default(), &demo::match_setup(5), BrainConfig::default())
-        .with_opponent(Opponent::from_name("chaser").unwrap_or(Opponent::Idle))
+        .with_opponent(Opponent::Chaser)
         .with_referee(rules)
 }
 

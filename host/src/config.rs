@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::{BrainConfig, brain::ConfigError, io::serial::SerialConfig};
 
 /// The side of our goal, as the camera sees the field.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum GoalSide {
     /// At −x: we attack +x.

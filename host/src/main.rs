@@ -153,7 +153,7 @@ struct MatchArgs {
     /// The side of our goal, as the camera sees the field (left: −x); or `match.side` in the
     /// configuration: one of them must say.
     #[arg(long, value_enum)]
-    side: Option<Side>,
+    side: Option<host::config::GoalSide>,
     /// The configuration (TOML, `cmunited config --print`): the brain, `[match]`, `[radio]`.
     #[arg(long)]
     config: Option<PathBuf>,
@@ -243,15 +243,6 @@ enum Color {
     Yellow,
     /// Blue.
     Blue,
-}
-
-/// The side of our goal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum Side {
-    /// At −x.
-    Left,
-    /// At +x.
-    Right,
 }
 
 /// What our brain sees on the simulator.
@@ -396,8 +387,7 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         None => anyhow::bail!("no team colour: give --color, or `team` in the configuration"),
     };
     let side = match a.side {
-        Some(Side::Left) => GoalSide::Left,
-        Some(Side::Right) => GoalSide::Right,
+        Some(side) => side,
         None => file.field_match.side.ok_or_else(|| {
             anyhow::anyhow!("no side for our goal: give --side, or `side` in the configuration's [match]")
         })?,

@@ -155,8 +155,9 @@ impl Renderer {
         // 2·noise + 1 allow).
         let n = i32::from(config.noise);
         let mut draw = Pcg64Mcg::seed_from_u64(NOISE_SEED);
-        let (mut noise_add, mut noise_sub) = (Vec::with_capacity(4 * w * h), Vec::with_capacity(4 * w * h));
-        while noise_add.len() < 4 * w * h {
+        let len = if n > 0 { 4 * w * h } else { 0 };
+        let (mut noise_add, mut noise_sub) = (Vec::with_capacity(len), Vec::with_capacity(len));
+        while noise_add.len() < len {
             for b in draw.next_u64().to_le_bytes() {
                 let d = i32::from(b) * (2 * n + 1) / 256 - n;
                 noise_add.push(d.max(0) as u8);
@@ -171,8 +172,6 @@ impl Renderer {
         &self.config
     }
 
-    /// Paints every pixel whose sight line meets the plane at height `h` inside `inside`, which
-    /// spans at most `extent` (m) around `centre`.
     /// Where every pixel's sight line meets the plane at height `h`, kept from first use.
     fn plane(&mut self, h: f32) {
         if !self.planes.iter().any(|(k, _)| k.to_bits() == h.to_bits()) {
@@ -182,6 +181,9 @@ impl Renderer {
         }
     }
 
+    /// Paints, with the frame's `noise`, every pixel whose sight line meets the plane at height
+    /// `h` (made by [`Renderer::plane`]) inside `inside`, which spans at most `extent` (m) about
+    /// `centre` along x and along y.
     #[allow(clippy::too_many_arguments)]
     fn fill(
         &self,
@@ -194,7 +196,6 @@ impl Renderer {
         inside: impl Fn(Vec2) -> bool,
     ) {
         let cam = self.config.camera;
-        // Made by `plane` before the frame.
         let Some((_, plane)) = self.planes.iter().find(|(k, _)| k.to_bits() == h.to_bits()) else { return };
         let corners = [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)]
             .map(|(a, b)| cam.project(Vec3::new(centre.x + a * extent, centre.y + b * extent, h)));

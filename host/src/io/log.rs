@@ -197,6 +197,17 @@ impl CommandsMsg {
     }
 }
 
+/// The log's channels, in the order [`MatchLog::create`] adds them.
+#[derive(Debug, Clone, Copy)]
+enum Channel {
+    Detections,
+    Scene,
+    Commands,
+    Events,
+    Game,
+    Team,
+}
+
 /// An open match log.
 pub struct MatchLog {
     path: PathBuf,
@@ -290,12 +301,12 @@ impl MatchLog {
         &self.path
     }
 
-    fn write(&mut self, channel: usize, t_s: f64, message: &impl Serialize) -> Result<(), LogError> {
+    fn write(&mut self, channel: Channel, t_s: f64, message: &impl Serialize) -> Result<(), LogError> {
         let text = serde_json::to_vec(message)
             .map_err(|e| LogError::Io { path: self.path.clone(), reason: e.to_string() })?;
         let Some(w) = &mut self.writer else { return Ok(()) };
         let header = mcap::records::MessageHeader {
-            channel_id: self.channels[channel],
+            channel_id: self.channels[channel as usize],
             sequence: self.sequence,
             log_time: ns(t_s),
             publish_time: ns(t_s),
@@ -314,17 +325,17 @@ impl MatchLog {
     pub fn tick(&mut self, input: &TickInput, brain: &Brain) -> Result<(), LogError> {
         let t = input.t_s();
         if self.last_game != Some(input.game) {
-            self.write(4, t, &input.game)?;
+            self.write(Channel::Game, t, &input.game)?;
             self.last_game = Some(input.game);
         }
-        self.write(0, t, &DetectionsMsg::of(&input.frame, input.received_s))?;
+        self.write(Channel::Detections, t, &DetectionsMsg::of(&input.frame, input.received_s))?;
         let us = brain.config().team;
         let world = brain.world();
         let path = world.ball_trajectory(0.5, 0.02);
         let sign = input.game.attack_sign(us).unwrap_or(1.0);
         self.scene(t, world, brain.team(), us, sign, path.as_ref())?;
-        self.write(5, t, &team_message(brain.team(), sign))?;
-        self.write(2, t, &CommandsMsg::from(&brain.output().commands))
+        self.write(Channel::Team, t, &team_message(brain.team(), sign))?;
+        self.write(Channel::Commands, t, &CommandsMsg::from(&brain.output().commands))
     }
 
     /// Logs the brain's beliefs as a scene (field frame: `world`'s beliefs are in its attacking
@@ -401,7 +412,7 @@ impl MatchLog {
                                "points": points, "color": orange, "colors": [], "indices": [] });
             entities.push(entity("ball".into(), vec![], vec![ball], vec![line], vec![]));
         }
-        self.write(1, t_s, &json!({ "deletions": [], "entities": entities }))
+        self.write(Channel::Scene, t_s, &json!({ "deletions": [], "entities": entities }))
     }
 
     /// Logs an event (a goal, half time) as a `foxglove.Log` at level INFO.
@@ -410,7 +421,7 @@ impl MatchLog {
     /// The file could not be written.
     pub fn event(&mut self, t_s: f64, message: &str) -> Result<(), LogError> {
         let m = json!({ "timestamp": stamp(t_s), "level": 2, "message": message, "name": "match", "file": "", "line": 0 });
-        self.write(3, t_s, &m)
+        self.write(Channel::Events, t_s, &m)
     }
 
     /// Finishes the log: the last chunk, the summary and the footer.

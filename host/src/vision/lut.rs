@@ -6,8 +6,8 @@
 //! U·V mask in one lookup; and a rectangle of the U·V plane that holds no class, worked out
 //! when the tables are built (the one around the neutral colours, where carpet, lines and
 //! walls lie, that covers most of them), lets a block of 16 pairs be shown to hold no class at
-//! all with a few vector compares: [`ColorLut::block_may_classify`]. A block that may hold a class is classified
-//! pixel by pixel, so the rectangles change the speed, never the result.
+//! all with a few vector compares: [`ColorLut::block_may_classify`]. A block that may hold a
+//! class is classified pixel by pixel, so the rectangle changes the speed, never the result.
 
 use camera::pattern::ColorClass;
 use serde::Deserialize;
@@ -153,11 +153,10 @@ impl ColorLut {
             *m = lut.u[i >> 8] & lut.v[i & 0xFF];
         }
         if let Some([u0, u1, v0, v1]) = empty_rectangle(&lut.uv) {
-            let (first, last) = ([u0, v0].repeat(8), [u1, v1].repeat(8));
-            let (mut a, mut b) = ([0u8; 16], [0u8; 16]);
-            a.copy_from_slice(&first);
-            b.copy_from_slice(&last);
-            lut.empty = (wide::u8x16::from(a), wide::u8x16::from(b));
+            // U at even bytes, V at odd, as `block_may_classify` packs them.
+            let side_by_side =
+                |u: u8, v: u8| wide::u8x16::from(std::array::from_fn(|i| if i % 2 == 0 { u } else { v }));
+            lut.empty = (side_by_side(u0, v0), side_by_side(u1, v1));
         }
         Ok(lut)
     }
@@ -248,8 +247,8 @@ fn empty_rectangle(uv: &[u8]) -> Option<[u8; 4]> {
     candidates.into_iter().max_by_key(|&r| near(r)).map(|r| r.map(|x| x as u8))
 }
 
-/// How far from the neutral point (128, 128), in U and V, the classless rectangles are chosen
-/// to cover: the dull colours of carpets and walls.
+/// How far from the neutral point (128, 128), in U and V, the classless rectangle is chosen to
+/// cover: the dull colours of carpets and walls.
 const NEUTRAL_REACH: usize = 48;
 
 /// RGB to YUV (BT.601, full range, integer arithmetic).
@@ -302,19 +301,16 @@ mod tests {
     }
 
     #[test]
-    fn the_classless_rectangles_hold_no_class_and_the_carpet() {
+    fn the_classless_rectangle_holds_no_class_and_the_carpet() {
         let lut = ColorLut::new(&ColorCalibration::parse(SIM_CALIBRATION).expect("parses")).expect("builds");
         let rect = empty_rectangle(&lut.uv).expect("a rectangle around the neutral point");
-        {
-            let [u0, u1, v0, v1] = rect;
-            let r = rect;
-            for u in u0..=u1 {
-                for v in v0..=v1 {
-                    assert_eq!(lut.uv_mask(u, v), 0, "({u}, {v}) in {r:?} holds a class");
-                }
+        let [u0, u1, v0, v1] = rect;
+        for u in u0..=u1 {
+            for v in v0..=v1 {
+                assert_eq!(lut.uv_mask(u, v), 0, "({u}, {v}) in {rect:?} holds a class");
             }
         }
-        // The carpet under the simulator's light (60 % to 105 %), noise aside, lies in one.
+        // The carpet under the simulator's light (60 % to 105 %), noise aside, lies in it.
         let [r, g, b] = camera::pattern::CARPET_RGB;
         for light in [0.6f32, 0.8, 1.0, 1.05] {
             let s = |x: u8| (f32::from(x) * light) as u8;
