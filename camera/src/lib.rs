@@ -159,7 +159,24 @@ impl Camera {
 
     /// The pixel (x right, y down) where the field point `p` (m) is seen; `None` behind the camera.
     pub fn project(&self, p: Vec3) -> Option<Vec2> {
-        let c = self.rotation_matrix() * (p - Vec3::from(self.position));
+        self.pixel_of(self.rotation_matrix() * (p - Vec3::from(self.position)))
+    }
+
+    /// [`Camera::project`] with the rotation worked out once, for projecting many points; also
+    /// `None` for points so far off the axis that the lens model folds back (where its radius
+    /// r·(1 + k1·r² + k2·r⁴) stops growing with r: such a point would land back in the image).
+    pub fn projector(&self) -> impl Fn(Vec3) -> Option<Vec2> + '_ {
+        let to_camera = self.rotation_matrix();
+        move |p| {
+            let c = to_camera * (p - Vec3::from(self.position));
+            let r2 = Vec2::new(c.x, c.y).length_squared() / (c.z * c.z);
+            let growing = 1.0 + 3.0 * self.k1 * r2 + 5.0 * self.k2 * r2 * r2 > 0.0;
+            if growing { self.pixel_of(c) } else { None }
+        }
+    }
+
+    /// The pixel where point `c` of the camera frame is seen.
+    fn pixel_of(&self, c: Vec3) -> Option<Vec2> {
         if c.z <= 1e-6 {
             return None;
         }
@@ -174,7 +191,7 @@ impl Camera {
     }
 
     /// The sight line through every pixel's centre, row by row: directions in the field frame
-    /// for [`Camera::on_plane`] (a renderer keeps them, since undistorting is iterative).
+    /// for [`Camera::on_plane`] (undistorting is iterative: a renderer works them out once).
     /// `on_plane(rays[y · width + x], h)` is `unproject((x + 0.5, y + 0.5), h)` bit for bit.
     pub fn sight_rays(&self) -> Vec<Vec3> {
         let to_field = self.rotation_matrix().transpose();
@@ -215,6 +232,21 @@ mod tests {
         let up = c.project(Vec3::new(0.0, 0.5, 0.0)).expect("in view");
         assert!(right.x > 320.0 && (right.y - 240.0).abs() < 1e-3);
         assert!(up.y < 240.0 && (up.x - 320.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn the_projector_projects_as_project_and_refuses_points_where_the_lens_folds_back() {
+        let c = Camera::overhead_default();
+        let project = c.projector();
+        for p in [Vec3::ZERO, Vec3::new(1.3, -0.7, 0.15), Vec3::new(-2.0, 1.5, 0.02)] {
+            assert_eq!(project(p), c.project(p));
+        }
+        // k1 = -0.05 folds at r² = 1/0.15 (7.7 m off the axis 3 m down): `project` puts such a
+        // point back inside the image, the projector refuses it.
+        let far = Vec3::new(9.0, 9.0, 0.0);
+        let folded = c.project(far).expect("in front of the camera");
+        assert!(folded.x > 0.0 && folded.x < 640.0 && folded.y > 0.0 && folded.y < 480.0, "{folded}");
+        assert_eq!(project(far), None);
     }
 
     #[test]

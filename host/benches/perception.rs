@@ -68,6 +68,14 @@ fn benches(c: &mut Criterion) {
     c.bench_function("vision 640x480 YUYV, 10 robots + ball", |b| {
         b.iter(|| vision.process(black_box(&f), 0.0, 0).expect("vision"))
     });
+    // The simulator's renderer drawing that frame (for `--vision pixels`).
+    let sim = Sim::new(SimConfig::default(), &scene());
+    let mut renderer = Renderer::new(RenderConfig::default(), &sim.config().field);
+    let (ball, robots): (_, Vec<_>) = (sim.ball(), sim.robots().collect());
+    let mut rng = <rand_pcg::Pcg64 as rand::SeedableRng>::seed_from_u64(1);
+    c.bench_function("render 640x480 YUYV, 10 robots + ball", |b| {
+        b.iter(|| renderer.render(black_box(&ball), &robots, sim.config(), 0.0, &mut rng))
+    });
 
     // A common SSL camera size: the same field, twice the resolution across.
     let base = RenderConfig::default().camera;
