@@ -43,6 +43,10 @@ pub struct GoalkeeperConfig {
     /// is held: the goalie stands still as a wall, for turning or driving off would let it
     /// squeeze past into our goal; 0 turns the rule off, m.
     pub pinned_gap_m: f32,
+    /// The goalie counts as heading along its line within this angle of it, degrees: only then
+    /// can it drive along the line next to a ball behind it; otherwise it holds still while the
+    /// ball is within its corners' reach (turning would sweep the ball in).
+    pub along_line_deg: f32,
 }
 
 impl Default for GoalkeeperConfig {
@@ -58,6 +62,7 @@ impl Default for GoalkeeperConfig {
             engage_m: 0.3,
             clear_depth_m: 0.05,
             pinned_gap_m: 0.05,
+            along_line_deg: 20.0,
         }
     }
 }
@@ -169,7 +174,7 @@ pub fn bisector_point(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) 
 }
 
 /// What the goalie at `me` does this tick.
-pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, blockers: &[Vec2]) -> Keeping {
+pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, heading: f32, blockers: &[Vec2]) -> Keeping {
     let side = if scene.ball.y >= 0.0 { 1.0 } else { -1.0 };
     let clear = Keeping::Clear { target: Vec2::new(0.0, side * scene.field.half_width()) };
     // A ball on the goalie's line or behind it cannot be got behind: it is blocked, not cleared
@@ -193,6 +198,12 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, blockers: &[Vec2]) 
     let x = line_x(cfg, scene);
     let hg = scene.field.half_goal();
     if scene.ball.x < x && scene.ball.y.abs() < hg + cfg.post_margin_m {
+        // Within its corners' reach and not heading along the line, the goalie cannot drive
+        // along it without turning, and a turn sweeps the ball in: it holds still.
+        let reach = scene.robot.radius_m() + scene.ball_radius_m + cfg.pinned_gap_m;
+        if (scene.ball - me).length() < reach && heading.sin().abs() < cfg.along_line_deg.to_radians().cos() {
+            return Keeping::Hold;
+        }
         return Keeping::Save { entry: Vec2::new(x, scene.ball.y.clamp(-hg, hg)) };
     }
     if clearable && (scene.ball - me).length() < cfg.engage_m && me.x < scene.ball.x {
@@ -209,6 +220,9 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, blockers: &[Vec2]) 
 mod tests {
     use super::*;
     use crate::strategy::tests::scene_with;
+
+    /// Heading along the goal line.
+    const ALONG: f32 = core::f32::consts::FRAC_PI_2;
 
     #[test]
     fn with_no_shot_the_goalie_bisects_the_goal_on_its_arc() {
@@ -250,7 +264,7 @@ mod tests {
         let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
         let from = Vec2::new(0.0, 0.3);
         let v = (Vec2::new(-hx, -0.1) - from).normalize() * 2.0;
-        scene_with(from, v, |s| match keep(&cfg, s, Vec2::new(-1.3, 0.0), &[]) {
+        scene_with(from, v, |s| match keep(&cfg, s, Vec2::new(-1.3, 0.0), ALONG, &[]) {
             Keeping::Save { entry } => {
                 assert!((entry.x - line_x(&cfg, s)).abs() < 1e-5, "{entry}");
                 assert!(entry.y < 0.0 && entry.y > -0.12, "{entry}");
@@ -260,7 +274,7 @@ mod tests {
         // A ball near a post rolling in along the line, slow towards the goal's centre but not
         // towards the line, is one.
         scene_with(Vec2::new(-hx + 0.12, -0.2), Vec2::new(-0.5, -0.1), |s| {
-            match keep(&cfg, s, Vec2::new(-1.3, 0.0), &[]) {
+            match keep(&cfg, s, Vec2::new(-1.3, 0.0), ALONG, &[]) {
                 Keeping::Save { entry } => assert!(entry.y < -0.15, "{entry}"),
                 k => panic!("{k:?}"),
             }
@@ -268,7 +282,7 @@ mod tests {
         // The same ball going wide of the goal is no shot.
         let wide = (Vec2::new(-hx, -0.6) - from).normalize() * 2.0;
         scene_with(from, wide, |s| {
-            assert!(matches!(keep(&cfg, s, Vec2::new(-1.3, 0.0), &[]), Keeping::Position { .. }))
+            assert!(matches!(keep(&cfg, s, Vec2::new(-1.3, 0.0), ALONG, &[]), Keeping::Position { .. }))
         });
     }
 
@@ -277,18 +291,42 @@ mod tests {
         let cfg = GoalkeeperConfig::default();
         let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
         for (y, v) in [(-0.2f32, Vec2::ZERO), (0.1, Vec2::new(-0.2, 0.1)), (0.27, Vec2::ZERO)] {
-            scene_with(Vec2::new(-hx + 0.03, y), v, |s| match keep(&cfg, s, Vec2::new(-1.28, 0.0), &[]) {
-                Keeping::Save { entry } => {
-                    assert!((entry.x - line_x(&cfg, s)).abs() < 1e-5, "{entry}");
-                    let hg = s.field.half_goal();
-                    assert!((entry.y - y.clamp(-hg, hg)).abs() < 1e-5, "{entry}");
+            scene_with(Vec2::new(-hx + 0.03, y), v, |s| {
+                match keep(&cfg, s, Vec2::new(-1.28, 0.0), ALONG, &[]) {
+                    Keeping::Save { entry } => {
+                        assert!((entry.x - line_x(&cfg, s)).abs() < 1e-5, "{entry}");
+                        let hg = s.field.half_goal();
+                        assert!((entry.y - y.clamp(-hg, hg)).abs() < 1e-5, "{entry}");
+                    }
+                    k => panic!("ball at y {y}: {k:?}"),
                 }
-                k => panic!("ball at y {y}: {k:?}"),
             });
         }
         // Outside the mouth (beyond the post margin) it is not.
         scene_with(Vec2::new(-hx + 0.03, 0.35), Vec2::ZERO, |s| {
-            assert!(!matches!(keep(&cfg, s, Vec2::new(-1.28, 0.0), &[]), Keeping::Save { .. }))
+            assert!(!matches!(keep(&cfg, s, Vec2::new(-1.28, 0.0), ALONG, &[]), Keeping::Save { .. }))
+        });
+    }
+
+    #[test]
+    fn a_goalie_turned_off_its_line_holds_still_by_a_ball_behind_it() {
+        let cfg = GoalkeeperConfig::default();
+        let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
+        let me = Vec2::new(-1.27, 0.0);
+        scene_with(Vec2::new(-hx + 0.02, -0.06), Vec2::new(0.0, 0.2), |s| {
+            // Facing its own goal (or upfield, or 30° off the line): a turn would sweep it in.
+            for heading in [175f32, 0.0, 60.0, -120.0] {
+                assert_eq!(keep(&cfg, s, me, heading.to_radians(), &[]), Keeping::Hold, "heading {heading}°");
+            }
+            // Along the line (either way), it slides along the line to block it.
+            for heading in [90f32, -80.0] {
+                let k = keep(&cfg, s, me, heading.to_radians(), &[]);
+                assert!(matches!(k, Keeping::Save { .. }), "heading {heading}°: {k:?}");
+            }
+        });
+        // Out of its corners' reach, it goes to block it whatever its heading.
+        scene_with(Vec2::new(-hx + 0.02, -0.25), Vec2::ZERO, |s| {
+            assert!(matches!(keep(&cfg, s, me, 0.0, &[]), Keeping::Save { .. }));
         });
     }
 
@@ -302,16 +340,16 @@ mod tests {
         let (me, ball) = (Vec2::new(-hx + 0.09, 0.0), Vec2::new(-hx + 0.19, -0.02));
         let pusher = Vec2::new(ball.x + 0.1, ball.y);
         scene_full(ball, Vec2::new(-0.4, 0.0), &[pusher], |s| {
-            assert_eq!(keep(&cfg, s, me, &[]), Keeping::Hold);
+            assert_eq!(keep(&cfg, s, me, ALONG, &[]), Keeping::Hold);
             assert_eq!(Keeping::Hold.task(), Task::Stop);
         });
         // With the opponent a robot's length off, the slow ball is cleared as before.
         scene_full(ball, Vec2::ZERO, &[pusher + Vec2::new(0.15, 0.0)], |s| {
-            assert!(matches!(keep(&cfg, s, me, &[]), Keeping::Clear { .. }));
+            assert!(matches!(keep(&cfg, s, me, ALONG, &[]), Keeping::Clear { .. }));
         });
         // And off: never held.
         let off = GoalkeeperConfig { pinned_gap_m: 0.0, ..cfg };
-        scene_full(ball, Vec2::ZERO, &[pusher], |s| assert_ne!(keep(&off, s, me, &[]), Keeping::Hold));
+        scene_full(ball, Vec2::ZERO, &[pusher], |s| assert_ne!(keep(&off, s, me, ALONG, &[]), Keeping::Hold));
     }
 
     #[test]
@@ -320,7 +358,7 @@ mod tests {
         let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
         for y in [-0.2f32, 0.0, 0.3] {
             scene_with(Vec2::new(-hx + 0.15, y), Vec2::ZERO, |s| {
-                match keep(&cfg, s, Vec2::new(-1.3, 0.0), &[]) {
+                match keep(&cfg, s, Vec2::new(-1.3, 0.0), ALONG, &[]) {
                     Keeping::Clear { target } => {
                         assert!(target.x >= 0.0, "{target}");
                         assert!(target.y * y >= 0.0, "to the ball's side: {target}");
