@@ -88,6 +88,20 @@ enum Command {
     /// as it reads) → vision → brain → serial radio, one command frame per frame, the match
     /// logged; Ctrl-C ends it after the tick in hand, the log closed whole.
     Match(MatchArgs),
+    /// One stage of `match` as its own process on the process bus (iceoryx2, services named
+    /// `<bus-prefix>/detections`, `/commands`): `vision` (camera → detections), `brain`
+    /// (detections → commands, the match logged), `radio` (commands → serial radio). Each takes
+    /// `match`'s options and configuration; each can stop and start again while the others run.
+    Node {
+        /// The stage.
+        #[arg(value_enum)]
+        stage: Stage,
+        /// The prefix of the bus's service names (two stacks on one machine take two).
+        #[arg(long, default_value = host::io::bus::DEFAULT_PREFIX)]
+        bus_prefix: String,
+        #[command(flatten)]
+        args: MatchArgs,
+    },
     /// Run the brain again on a match log's inputs and report the first tick whose commands
     /// differ from the logged ones (none, for a log of this build: the brain is deterministic).
     /// Exits as `cmp` does: 0 no difference, 1 a difference, 2 trouble (not a match log,
@@ -245,6 +259,19 @@ enum Color {
     Blue,
 }
 
+/// A stage of the match-day loop, for `node`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Stage {
+    /// Camera frames → vision → detections on the bus.
+    Vision,
+    /// Detections from the bus → brain → commands on the bus; the match logged.
+    Brain,
+    /// Commands from the bus → the serial radio.
+    Radio,
+    /// The live viewer (not built yet).
+    Viewer,
+}
+
 /// What our brain sees on the simulator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum Seeing {
@@ -288,6 +315,7 @@ fn main() -> Result<()> {
             radio_test(&port, robot, baud, link, speed, kick)
         }
         Command::Match(args) => field_match(&args),
+        Command::Node { stage, bus_prefix, args } => node::run(stage, &bus_prefix, &args),
         Command::Config { print, check } => {
             let config = match check {
                 Some(path) => host::config::HostConfig::load(&path).map_err(anyhow::Error::msg)?,
@@ -363,68 +391,152 @@ fn replay(path: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
+/// What `match` and its stages read from the configuration file and the flags.
+struct FieldSetup {
+    file: host::config::HostConfig,
+}
+
+impl FieldSetup {
+    fn read(a: &MatchArgs) -> Result<Self> {
+        let file = match &a.config {
+            Some(p) => host::config::HostConfig::load(p).map_err(anyhow::Error::msg)?,
+            None => host::config::HostConfig::default(),
+        };
+        Ok(Self { file })
+    }
+
+    /// The brain's configuration with our colour, and the game state with our side.
+    fn brain(
+        &self,
+        a: &MatchArgs,
+    ) -> Result<(host::BrainConfig, proto::msg::GameState, host::config::GoalSide)> {
+        use host::config::GoalSide;
+        use proto::msg::{GameCommand, GameState, TeamColor};
+        let file = &self.file;
+        let mut brain_config = file.brain;
+        brain_config.team = match a.color {
+            Some(Color::Yellow) => TeamColor::Yellow,
+            Some(Color::Blue) => TeamColor::Blue,
+            None if file.team_given => file.brain.team,
+            None => anyhow::bail!("no team colour: give --color, or `team` in the configuration"),
+        };
+        let side = match a.side {
+            Some(side) => side,
+            None => file.field_match.side.ok_or_else(|| {
+                anyhow::anyhow!("no side for our goal: give --side, or `side` in the configuration's [match]")
+            })?,
+        };
+        // Our goal on the left: we attack +x; the game state says where yellow attacks.
+        let ours = if side == GoalSide::Left { 1.0 } else { -1.0 };
+        let yellow_attacks = if brain_config.team == TeamColor::Yellow { ours } else { -ours };
+        Ok((brain_config, GameState::new(GameCommand::Running, yellow_attacks), side))
+    }
+
+    fn radio(&self, a: &MatchArgs) -> host::io::serial::SerialConfig {
+        let file = &self.file;
+        host::io::serial::SerialConfig {
+            port: a.radio.clone().unwrap_or_else(|| file.radio.port.clone()),
+            baud: a.baud.unwrap_or(file.radio.baud),
+            link: a.link.unwrap_or(file.radio.link),
+            ..file.radio.clone()
+        }
+    }
+
+    /// The camera (a V4L2 device or a recorded frames file) through our vision.
+    fn vision(
+        &self,
+        a: &MatchArgs,
+    ) -> Result<(host::io::source::VisionSource<Box<dyn host::io::camera::FrameSource>>, PathBuf)> {
+        use host::{
+            io::{
+                camera::{FrameSource, RecordedFrames, V4l2Camera},
+                source::VisionSource,
+            },
+            vision::{ColorCalibration, Vision, VisionConfig, lut::SIM_CALIBRATION},
+        };
+        use std::os::unix::fs::FileTypeExt;
+        let file = &self.file;
+        let camera_path = a.camera.clone().unwrap_or_else(|| file.field_match.camera.clone());
+        let cam = match a.calibration.as_ref().or(file.field_match.calibration.as_ref()) {
+            Some(p) => camera::Camera::load(p).map_err(anyhow::Error::msg)?,
+            None => camera::Camera::overhead_default(),
+        };
+        let colors = match a.colors.as_ref().or(file.field_match.colors.as_ref()) {
+            Some(p) => ColorCalibration::load(p).map_err(anyhow::Error::msg)?,
+            None => ColorCalibration::parse(SIM_CALIBRATION).map_err(anyhow::Error::msg)?,
+        };
+        let (width, height) = (cam.width, cam.height);
+        let vision = Vision::new(VisionConfig::default(), &colors, cam).map_err(anyhow::Error::msg)?;
+        let device = std::fs::metadata(&camera_path).map(|m| m.file_type().is_char_device()).unwrap_or(false);
+        let frames: Box<dyn FrameSource> = if device {
+            Box::new(V4l2Camera::open(&camera_path, width, height)?)
+        } else {
+            Box::new(RecordedFrames::open(&camera_path)?)
+        };
+        Ok((VisionSource::new(frames, vision), camera_path))
+    }
+
+    /// A new match log (never over a file), `--log` or under the configuration's log dir.
+    fn log(&self, a: &MatchArgs, brain: &host::BrainConfig) -> Result<(host::io::log::MatchLog, PathBuf)> {
+        let path = match &a.log {
+            Some(p) => p.clone(),
+            None => new_log_path(&self.file.field_match.log_dir, "match")?,
+        };
+        Ok((host::io::log::MatchLog::create(&path, brain)?, path))
+    }
+}
+
+/// The brain's loop over `source` into `sink`, each tick logged into `log`, until the source
+/// ends or `stop` is set (after the tick in hand); the log closed whole however it ended.
+fn play_logged<S, K>(
+    source: &mut S,
+    sink: &mut K,
+    brain_config: host::BrainConfig,
+    game: &proto::msg::GameState,
+    mut log: host::io::log::MatchLog,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<host::runtime::RunStats>
+where
+    S: host::io::source::DetectionSource + ?Sized,
+    K: host::io::sink::CommandSink + ?Sized,
+{
+    let mut brain = host::Brain::new(brain_config);
+    let mut log_error = None;
+    let ran = host::runtime::run(source, &mut brain, game, sink, |input, brain, sent| {
+        // The radio warns once when it goes down and says when it is back; each tick down, a
+        // detail.
+        if let Err(e) = sent {
+            tracing::debug!("tick unsent: {e}");
+        }
+        // The log is the brain's input, written after the tick (the commands first).
+        if log_error.is_none()
+            && let Err(e) = log.tick(input, brain)
+        {
+            log_error = Some(e);
+        }
+        if stop.load(std::sync::atomic::Ordering::Relaxed) {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
+    });
+    let closed = log.finish();
+    if let Some(e) = log_error {
+        tracing::warn!("the log stopped early: {e}");
+    }
+    println!("log: {}", closed?.display());
+    Ok(ran?)
+}
+
 fn field_match(a: &MatchArgs) -> Result<()> {
-    use host::{
-        config::{GoalSide, HostConfig},
-        io::{
-            camera::{FrameSource, RecordedFrames, V4l2Camera},
-            serial::{self, SerialConfig},
-            source::VisionSource,
-        },
-        vision::{ColorCalibration, Vision, VisionConfig, lut::SIM_CALIBRATION},
-    };
-    use proto::msg::{GameCommand, GameState, TeamColor};
-    use std::os::unix::fs::FileTypeExt;
-    let file = match &a.config {
-        Some(p) => HostConfig::load(p).map_err(anyhow::Error::msg)?,
-        None => HostConfig::default(),
-    };
-    let mut brain_config = file.brain;
-    brain_config.team = match a.color {
-        Some(Color::Yellow) => TeamColor::Yellow,
-        Some(Color::Blue) => TeamColor::Blue,
-        None if file.team_given => file.brain.team,
-        None => anyhow::bail!("no team colour: give --color, or `team` in the configuration"),
-    };
-    let side = match a.side {
-        Some(side) => side,
-        None => file.field_match.side.ok_or_else(|| {
-            anyhow::anyhow!("no side for our goal: give --side, or `side` in the configuration's [match]")
-        })?,
-    };
-    let camera_path = a.camera.clone().unwrap_or_else(|| file.field_match.camera.clone());
-    let radio_config = SerialConfig {
-        port: a.radio.clone().unwrap_or_else(|| file.radio.port.clone()),
-        baud: a.baud.unwrap_or(file.radio.baud),
-        link: a.link.unwrap_or(file.radio.link),
-        ..file.radio.clone()
-    };
-    let cam = match a.calibration.as_ref().or(file.field_match.calibration.as_ref()) {
-        Some(p) => camera::Camera::load(p).map_err(anyhow::Error::msg)?,
-        None => camera::Camera::overhead_default(),
-    };
-    let colors = match a.colors.as_ref().or(file.field_match.colors.as_ref()) {
-        Some(p) => ColorCalibration::load(p).map_err(anyhow::Error::msg)?,
-        None => ColorCalibration::parse(SIM_CALIBRATION).map_err(anyhow::Error::msg)?,
-    };
-    let (width, height) = (cam.width, cam.height);
-    let vision = Vision::new(VisionConfig::default(), &colors, cam).map_err(anyhow::Error::msg)?;
+    let setup = FieldSetup::read(a)?;
+    let (brain_config, game, side) = setup.brain(a)?;
+    let radio_config = setup.radio(a);
     // Every input is checked before the radio opens, so a bad one never moves a robot.
-    let device = std::fs::metadata(&camera_path).map(|m| m.file_type().is_char_device()).unwrap_or(false);
-    let frames: Box<dyn FrameSource> = if device {
-        Box::new(V4l2Camera::open(&camera_path, width, height)?)
-    } else {
-        Box::new(RecordedFrames::open(&camera_path)?)
-    };
-    let mut source = VisionSource::new(frames, vision);
-    let log_path = match &a.log {
-        Some(p) => p.clone(),
-        None => new_log_path(&file.field_match.log_dir, "match")?,
-    };
-    let mut log = host::io::log::MatchLog::create(&log_path, &brain_config)?;
+    let (mut source, camera_path) = setup.vision(a)?;
+    let (log, log_path) = setup.log(a, &brain_config)?;
     let (port, baud) = (radio_config.port.clone(), radio_config.baud);
-    let radio = serial::SerialRadio::open(radio_config);
-    let mut radio = match radio {
+    let mut radio = match host::io::serial::SerialRadio::open(radio_config) {
         Ok(r) => r,
         Err(e) => {
             // Nothing played: the log just made goes again.
@@ -433,11 +545,6 @@ fn field_match(a: &MatchArgs) -> Result<()> {
             return Err(e.into());
         }
     };
-    // Our goal on the left: we attack +x; the game state says where yellow attacks.
-    let ours = if side == GoalSide::Left { 1.0 } else { -1.0 };
-    let yellow_attacks = if brain_config.team == TeamColor::Yellow { ours } else { -ours };
-    let game = GameState::new(GameCommand::Running, yellow_attacks);
-    let mut brain = host::Brain::new(brain_config);
     // Ctrl-C (or SIGTERM) ends the loop after the tick in hand, so the log is closed whole.
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let flag = stop.clone();
@@ -450,32 +557,7 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         side,
         log_path.display()
     );
-    let mut log_error = None;
-    let ran = host::runtime::run(&mut source, &mut brain, &game, &mut radio, |input, brain, sent| {
-        // The radio warns once when it goes down and says when it is back; each tick down, a
-        // detail.
-        if let Err(e) = sent {
-            tracing::debug!("tick unsent: {e}");
-        }
-        // The log is the brain's input, written after the tick (the radio first).
-        if log_error.is_none()
-            && let Err(e) = log.tick(input, brain)
-        {
-            log_error = Some(e);
-        }
-        if stop.load(std::sync::atomic::Ordering::Relaxed) {
-            std::ops::ControlFlow::Break(())
-        } else {
-            std::ops::ControlFlow::Continue(())
-        }
-    });
-    // The log is closed whole however the loop ended.
-    let closed = log.finish();
-    if let Some(e) = log_error {
-        tracing::warn!("the log stopped early: {e}");
-    }
-    println!("log: {}", closed?.display());
-    let stats = ran?;
+    let stats = play_logged(&mut source, &mut radio, brain_config, &game, log, &stop)?;
     let s = radio.stats();
     println!(
         "ticks {}, frames refused {}, ticks unsent {}; radio: frames sent {}, failures {}, reconnects {}, telemetry {}",
@@ -488,6 +570,93 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         s.telemetry_frames
     );
     Ok(())
+}
+
+/// `node`: one stage of the match on the process bus.
+mod node {
+    use anyhow::Result;
+    use host::io::{
+        bus::{Bus, BusCommands, BusDetections},
+        camera::SourceError,
+        sink::CommandSink,
+        source::DetectionSource,
+    };
+
+    use super::{FieldSetup, MatchArgs, Stage};
+
+    pub fn run(stage: Stage, prefix: &str, a: &MatchArgs) -> Result<()> {
+        let setup = FieldSetup::read(a)?;
+        let open = |name: &str| -> Result<Bus> {
+            let (bus, cleaned) = Bus::open(name, prefix)?;
+            if cleaned > 0 {
+                tracing::info!("process bus: removed what {cleaned} dead node(s) left behind");
+            }
+            Ok(bus)
+        };
+        match stage {
+            Stage::Vision => {
+                let (mut source, camera) = setup.vision(a)?;
+                let bus = open("vision")?;
+                let frames = bus.publisher()?;
+                tracing::info!("node vision: camera {} onto {prefix}/detections", camera.display());
+                let (mut sent, mut refused) = (0u64, 0u64);
+                // Stops at the end of a recorded file, or when asked to (Ctrl-C, SIGTERM).
+                while bus.wait(core::time::Duration::ZERO) {
+                    match source.next_detections() {
+                        Ok(Some(frame)) => {
+                            frames.send(frame)?;
+                            sent += 1;
+                        }
+                        Ok(None) => break,
+                        Err(SourceError::Frame { reason }) => {
+                            tracing::debug!("frame refused: {reason}");
+                            refused += 1;
+                        }
+                        Err(e) => return Err(e.into()),
+                    }
+                }
+                println!("frames published {sent}, refused {refused}");
+            }
+            Stage::Brain => {
+                let (brain_config, game, side) = setup.brain(a)?;
+                let (log, log_path) = setup.log(a, &brain_config)?;
+                let bus = open("brain")?;
+                let mut source = BusDetections::new(&bus)?;
+                let mut sink = BusCommands::new(&bus)?;
+                tracing::info!(
+                    "node brain: {:?} defending the {side:?} goal, {prefix}/detections onto {prefix}/commands; log {}",
+                    brain_config.team,
+                    log_path.display()
+                );
+                // Ctrl-C and SIGTERM reach the bus, whose source then ends the loop.
+                let stop = std::sync::atomic::AtomicBool::new(false);
+                let stats = super::play_logged(&mut source, &mut sink, brain_config, &game, log, &stop)?;
+                println!("ticks {}", stats.ticks);
+            }
+            Stage::Radio => {
+                let config = setup.radio(a);
+                let port = config.port.clone();
+                let mut radio = host::io::serial::SerialRadio::open(config)?;
+                let bus = open("radio")?;
+                let commands = bus.subscriber()?;
+                tracing::info!("node radio: {prefix}/commands onto {port}");
+                let mut unsent = 0u64;
+                while let Some(set) = commands.next(&bus)? {
+                    if let Err(e) = radio.send(&set) {
+                        tracing::debug!("tick unsent: {e}");
+                        unsent += 1;
+                    }
+                }
+                let s = radio.stats();
+                println!(
+                    "ticks unsent {unsent}; radio: frames sent {}, failures {}, reconnects {}, telemetry {}",
+                    s.frames_sent, s.failures, s.reconnects, s.telemetry_frames
+                );
+            }
+            Stage::Viewer => anyhow::bail!("node viewer: the live viewer is not built yet"),
+        }
+        Ok(())
+    }
 }
 
 fn radio_test(

@@ -10,6 +10,11 @@
 /// Most robots one detection frame carries (two teams of five, with room for strays).
 pub const MAX_ROBOT_DETECTIONS: usize = 16;
 
+#[cfg(feature = "bus")]
+use iceoryx2_bb_derive_macros::ZeroCopySend;
+#[cfg(feature = "bus")]
+use iceoryx2_bb_elementary_traits::zero_copy_send::ZeroCopySend;
+
 /// Most wheel commands one [`CommandSet`] carries (one team, one per robot id the radio
 /// addresses, with room for a spare).
 pub const MAX_COMMANDS: usize = 8;
@@ -95,6 +100,7 @@ pub enum MsgError {
 
 /// The ball as seen in one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "bus", derive(ZeroCopySend))]
 #[repr(C)]
 pub struct BallDetection {
     /// Position, m.
@@ -107,6 +113,7 @@ pub struct BallDetection {
 
 /// One robot as seen in one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "bus", derive(ZeroCopySend))]
 #[repr(C)]
 pub struct RobotDetection {
     /// Position of the robot's centre, m.
@@ -173,6 +180,7 @@ impl RobotDetection {
 
 /// Everything one camera frame showed.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "bus", derive(ZeroCopySend))]
 #[repr(C)]
 pub struct DetectionFrame {
     /// When the frame was exposed, s, on the clock of the system that runs the brain.
@@ -310,6 +318,7 @@ impl GameCommand {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(feature = "bus", derive(ZeroCopySend))]
 #[repr(C)]
 pub struct GameState {
     /// Goals of the yellow team.
@@ -398,6 +407,7 @@ impl Default for GameState {
 
 /// One robot's wheel command, in host units (what the brain decides; a radio link packs it).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "bus", derive(ZeroCopySend))]
 #[repr(C)]
 pub struct WheelCommand {
     /// Left wheel surface speed, m/s.
@@ -438,6 +448,7 @@ impl WheelCommand {
 
 /// One team's commands for one tick.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "bus", derive(ZeroCopySend))]
 #[repr(C)]
 pub struct CommandSet {
     /// The time of the tick that made them (its present time), s.

@@ -9,6 +9,7 @@
 //!   [`serial::SerialRadio`]; later other simulators). [`radio::CommandPacker`] makes the proto
 //!   bytes a radio link carries.
 
+pub mod bus;
 pub mod camera;
 pub mod log;
 pub mod radio;

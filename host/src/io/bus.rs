@@ -1,0 +1,265 @@
+//! The process bus: iceoryx2 publish/subscribe between the stages of match day (vision, brain,
+//! radio), each its own process (`cmunited node vision|brain|radio`) on one machine, zero-copy
+//! through shared memory. The messages are proto's plain data ([`DetectionFrame`],
+//! [`CommandSet`], [`GameState`]), one service each, named `<prefix>/<topic>` so that two stacks
+//! on one machine do not meet. The bus is one more [`DetectionSource`] and [`CommandSink`]: a
+//! stage runs the same code on it as in one process.
+//!
+//! A stage that dies and starts again is picked up again: a subscriber takes samples from
+//! whichever publisher the service has now. What a process that died left behind in shared
+//! memory is removed when the next node opens the bus ([`Bus::open`]).
+
+use core::time::Duration;
+use std::fmt::Debug;
+
+use iceoryx2::prelude::*;
+use proto::msg::{CommandSet, DetectionFrame, GameState};
+
+use super::{
+    camera::SourceError,
+    sink::{CommandSink, SinkError, SinkReport},
+    source::DetectionSource,
+};
+
+/// The prefix of the services' names unless configured otherwise.
+pub const DEFAULT_PREFIX: &str = "cmunited";
+
+/// How often a waiting stage looks for a message (and for Ctrl-C).
+const POLL: Duration = Duration::from_millis(1);
+
+/// Samples a subscriber keeps when it falls behind (the oldest go first).
+const BUFFER: usize = 4;
+
+/// Publishers a service takes: a stage and the one started to replace it, while the old one's
+/// port is not yet cleaned up.
+const PUBLISHERS: usize = 4;
+
+/// Subscribers a service takes (a stage, a logger, a viewer, a test).
+const SUBSCRIBERS: usize = 8;
+
+/// A message that travels on the bus: plain data, one service.
+pub trait Topic: Debug + ZeroCopySend + Copy + 'static {
+    /// The service's name after the prefix.
+    const NAME: &'static str;
+}
+
+impl Topic for DetectionFrame {
+    const NAME: &'static str = "detections";
+}
+
+impl Topic for CommandSet {
+    const NAME: &'static str = "commands";
+}
+
+impl Topic for GameState {
+    const NAME: &'static str = "game";
+}
+
+/// What went wrong on the bus.
+#[derive(Debug, thiserror::Error)]
+#[error("process bus, {what}: {reason}")]
+pub struct BusError {
+    what: String,
+    reason: String,
+}
+
+fn failed(what: impl Into<String>) -> impl FnOnce(&dyn Debug) -> BusError {
+    let what = what.into();
+    move |e| BusError { what, reason: format!("{e:?}") }
+}
+
+/// This process's node on the bus.
+#[derive(Debug)]
+pub struct Bus {
+    node: Node<ipc::Service>,
+    prefix: String,
+}
+
+impl Bus {
+    /// Opens the bus as node `name` under `prefix`, after removing what nodes whose processes
+    /// died left behind (returned: how many).
+    ///
+    /// # Errors
+    /// A name iceoryx2 refuses, or shared memory it cannot set up.
+    pub fn open(name: &str, prefix: &str) -> Result<(Self, usize), BusError> {
+        let cleaned = Self::remove_dead_nodes()?;
+        let node_name = NodeName::new(name).map_err(|e| failed(format!("node name {name:?}"))(&e))?;
+        let node = NodeBuilder::new()
+            .name(&node_name)
+            .signal_handling_mode(SignalHandlingMode::HandleTerminationRequests)
+            .create::<ipc::Service>()
+            .map_err(|e| failed(format!("node {name:?}"))(&e))?;
+        Ok((Self { node, prefix: prefix.to_string() }, cleaned))
+    }
+
+    /// Removes the resources of nodes whose processes died; how many there were.
+    ///
+    /// # Errors
+    /// The nodes could not be listed.
+    pub fn remove_dead_nodes() -> Result<usize, BusError> {
+        let mut cleaned = 0;
+        Node::<ipc::Service>::list(Config::global_config(), |state| {
+            if let NodeState::Dead(view) = state
+                && view.try_remove_stale_resources().is_ok()
+            {
+                cleaned += 1;
+            }
+            CallbackProgression::Continue
+        })
+        .map_err(|e| failed("listing nodes")(&e))?;
+        Ok(cleaned)
+    }
+
+    fn service<T: Topic>(
+        &self,
+    ) -> Result<iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>, BusError>
+    {
+        let name = format!("{}/{}", self.prefix, T::NAME);
+        let service_name =
+            ServiceName::new(&name).map_err(|e| failed(format!("service name {name:?}"))(&e))?;
+        self.node
+            .service_builder(&service_name)
+            .publish_subscribe::<T>()
+            .max_publishers(PUBLISHERS)
+            .max_subscribers(SUBSCRIBERS)
+            .subscriber_max_buffer_size(BUFFER)
+            .history_size(0)
+            .enable_safe_overflow(true)
+            .open_or_create()
+            .map_err(|e| failed(format!("service {name:?}"))(&e))
+    }
+
+    /// A publisher of `T`.
+    ///
+    /// # Errors
+    /// The service could not be opened, or has no room for another publisher.
+    pub fn publisher<T: Topic>(&self) -> Result<Publisher<T>, BusError> {
+        let port = self.service::<T>()?.publisher_builder().create().map_err(|e| failed(T::NAME)(&e))?;
+        Ok(Publisher { port })
+    }
+
+    /// A subscriber to `T`.
+    ///
+    /// # Errors
+    /// The service could not be opened, or has no room for another subscriber.
+    pub fn subscriber<T: Topic>(&self) -> Result<Subscriber<T>, BusError> {
+        let port = self.service::<T>()?.subscriber_builder().create().map_err(|e| failed(T::NAME)(&e))?;
+        Ok(Subscriber { port })
+    }
+
+    /// Waits `d` (for messages to come); false once the process was asked to stop (Ctrl-C,
+    /// SIGTERM).
+    pub fn wait(&self, d: Duration) -> bool {
+        self.node.wait(d).is_ok()
+    }
+}
+
+/// Sends `T` on the bus.
+#[derive(Debug)]
+pub struct Publisher<T: Topic> {
+    port: iceoryx2::port::publisher::Publisher<ipc::Service, T, ()>,
+}
+
+impl<T: Topic> Publisher<T> {
+    /// Publishes one message to every subscriber.
+    ///
+    /// # Errors
+    /// Shared memory refused it.
+    pub fn send(&self, message: T) -> Result<(), BusError> {
+        self.port.send_copy(message).map(|_| ()).map_err(|e| failed(T::NAME)(&e))
+    }
+}
+
+/// Takes `T` off the bus.
+#[derive(Debug)]
+pub struct Subscriber<T: Topic> {
+    port: iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>,
+}
+
+impl<T: Topic> Subscriber<T> {
+    /// The next message, if one has come.
+    ///
+    /// # Errors
+    /// Shared memory failed.
+    pub fn receive(&self) -> Result<Option<T>, BusError> {
+        self.port.receive().map(|s| s.map(|s| *s)).map_err(|e| failed(T::NAME)(&e))
+    }
+
+    /// The newest message waiting, if any (older ones dropped).
+    ///
+    /// # Errors
+    /// Shared memory failed.
+    pub fn latest(&self) -> Result<Option<T>, BusError> {
+        let mut last = None;
+        while let Some(m) = self.receive()? {
+            last = Some(m);
+        }
+        Ok(last)
+    }
+
+    /// The next message, waiting for it on `bus`; `None` once the process was asked to stop.
+    ///
+    /// # Errors
+    /// Shared memory failed.
+    pub fn next(&self, bus: &Bus) -> Result<Option<T>, BusError> {
+        loop {
+            if let Some(m) = self.receive()? {
+                return Ok(Some(m));
+            }
+            if !bus.wait(POLL) {
+                return Ok(None);
+            }
+        }
+    }
+}
+
+/// The bus as the brain's source of detection frames: each frame as it comes (the loop waits
+/// for it); none once the process is asked to stop.
+#[derive(Debug)]
+pub struct BusDetections<'a> {
+    bus: &'a Bus,
+    frames: Subscriber<DetectionFrame>,
+}
+
+impl<'a> BusDetections<'a> {
+    /// Subscribes to the detections on `bus`.
+    ///
+    /// # Errors
+    /// See [`Bus::subscriber`].
+    pub fn new(bus: &'a Bus) -> Result<Self, BusError> {
+        Ok(Self { bus, frames: bus.subscriber()? })
+    }
+}
+
+impl DetectionSource for BusDetections<'_> {
+    fn next_detections(&mut self) -> Result<Option<DetectionFrame>, SourceError> {
+        self.frames
+            .next(self.bus)
+            .map_err(|e| SourceError::Capture { device: "process bus".into(), reason: e.to_string() })
+    }
+}
+
+/// The bus as the brain's command sink: each tick's commands published for the radio stage.
+#[derive(Debug)]
+pub struct BusCommands {
+    commands: Publisher<CommandSet>,
+}
+
+impl BusCommands {
+    /// A publisher of commands on `bus`.
+    ///
+    /// # Errors
+    /// See [`Bus::publisher`].
+    pub fn new(bus: &Bus) -> Result<Self, BusError> {
+        Ok(Self { commands: bus.publisher()? })
+    }
+}
+
+impl CommandSink for BusCommands {
+    fn send(&mut self, commands: &CommandSet) -> Result<SinkReport, SinkError> {
+        self.commands
+            .send(*commands)
+            .map(|()| SinkReport::default())
+            .map_err(|e| SinkError::Link { link: "process bus".into(), reason: e.to_string() })
+    }
+}

@@ -1,0 +1,177 @@
+//! The process bus (iceoryx2) end to end: `cmunited node brain` and `cmunited node radio` as two
+//! processes, detection frames published by this test, command frames read off the robot's side
+//! of a pseudo-terminal. The brain is killed and started again while the radio runs on.
+//!
+//! `cargo test -p host --test bus -- --nocapture` also prints the latency from a detection
+//! frame published to its command frame on the pty.
+
+use std::{
+    io::Read,
+    path::{Path, PathBuf},
+    process::{Child, Command, Stdio},
+    time::{Duration, Instant},
+};
+
+use host::io::{
+    bus::{Bus, Publisher},
+    log::LoggedMatch,
+};
+use proto::msg::{BallDetection, DetectionFrame, RobotDetection, TeamColor};
+use serialport::{SerialPort, TTYPort};
+
+/// Frame `n` of a scene with our three robots and the ball, exposed `n / 60` s in.
+fn frame(n: u32) -> DetectionFrame {
+    let t = f64::from(n) / 60.0;
+    let mut f = DetectionFrame::empty(n, t);
+    for id in 0..3u8 {
+        let y = -0.4 + 0.4 * f32::from(id);
+        assert!(f.push_robot(RobotDetection::new(TeamColor::Yellow, -0.5, y, Some(id), Some(0.0))));
+    }
+    f.ball_seen = 1;
+    f.ball = BallDetection { x_m: 0.3, y_m: 0.1 + 0.001 * (n % 100) as f32, confidence: 1.0 };
+    f
+}
+
+/// Command frames of link 0 that came off the pty since the last call (bytes kept between calls).
+struct RobotSide {
+    master: TTYPort,
+    decoder: proto::FrameDecoder<64>,
+}
+
+impl RobotSide {
+    fn frames(&mut self) -> usize {
+        let n = self.master.bytes_to_read().unwrap_or(0) as usize;
+        if n == 0 {
+            return 0;
+        }
+        let mut buf = vec![0; n];
+        let got = self.master.read(&mut buf).expect("read the master");
+        let mut frames = 0;
+        self.decoder.feed(&buf[..got], |raw| {
+            let f = proto::CommandFrame::from_framed(raw, 0).expect("a command frame of link 0");
+            assert_eq!(f.robots.len(), 3, "a command for each of our robots");
+            frames += 1;
+        });
+        frames
+    }
+
+    /// Publishes frames every 5 ms from `next` until `want` command frames came back (or 10 s
+    /// went by); how many came.
+    fn publish_until(&mut self, frames: &Publisher<DetectionFrame>, next: &mut u32, want: usize) -> usize {
+        let (deadline, mut got) = (Instant::now() + Duration::from_secs(10), 0);
+        while got < want && Instant::now() < deadline {
+            frames.send(frame(*next)).expect("publish");
+            *next += 1;
+            std::thread::sleep(Duration::from_millis(5));
+            got += self.frames();
+        }
+        got
+    }
+}
+
+fn node(stage: &str, prefix: &str, extra: &[&str]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["-v", "node", stage, "--bus-prefix", prefix])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run cmunited node")
+}
+
+/// Asks `child` to stop (SIGTERM) and returns its output.
+fn stop(child: Child) -> std::process::Output {
+    let status = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().expect("kill");
+    assert!(status.success());
+    child.wait_with_output().expect("wait")
+}
+
+fn scratch() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cmunited-bus-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+fn brain(prefix: &str, log: &Path) -> Child {
+    let _ = std::fs::remove_file(log);
+    node("brain", prefix, &["--color", "yellow", "--side", "left", "--log", log.to_str().expect("path")])
+}
+
+#[test]
+fn brain_and_radio_run_as_two_processes_and_a_restarted_brain_is_picked_up_again() {
+    let dir = scratch();
+    let prefix = format!("cmunited-test-{}", std::process::id());
+    let (master, slave) = TTYPort::pair().expect("a pseudo-terminal pair");
+    let link = dir.join("radio");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(slave.name().expect("the slave's path"), &link).expect("link");
+    let mut robot = RobotSide { master, decoder: proto::FrameDecoder::new() };
+
+    let radio = node("radio", &prefix, &["--radio", link.to_str().expect("path")]);
+    let first_log = dir.join("first.mcap");
+    let mut first = brain(&prefix, &first_log);
+    let (bus, _) = Bus::open("test", &prefix).expect("the bus");
+    let frames = bus.publisher::<DetectionFrame>().expect("a publisher of detections");
+    let mut next = 1;
+    // Frames published before a node has subscribed are not kept: publish until the commands
+    // flow, then count a run of them.
+    assert!(robot.publish_until(&frames, &mut next, 1) >= 1, "commands came through brain and radio");
+    assert!(robot.publish_until(&frames, &mut next, 50) >= 50, "and keep coming");
+
+    // The brain dies (no clean-up: SIGKILL). Nothing more comes, and the radio runs on.
+    first.kill().expect("kill the brain");
+    let _ = first.wait();
+    std::thread::sleep(Duration::from_millis(100));
+    let _ = robot.frames();
+    for _ in 0..20 {
+        frames.send(frame(next)).expect("publish");
+        next += 1;
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert_eq!(robot.frames(), 0, "no brain, no commands");
+
+    // A new brain: the radio takes its commands, and what the dead one left is cleaned up.
+    let second_log = dir.join("second.mcap");
+    let second = brain(&prefix, &second_log);
+    assert!(robot.publish_until(&frames, &mut next, 30) >= 30, "the restarted brain is picked up");
+
+    // Latency: a frame published, its command frame on the pty.
+    let mut latencies = Vec::new();
+    for _ in 0..100 {
+        std::thread::sleep(Duration::from_millis(10));
+        let _ = robot.frames();
+        let sent = Instant::now();
+        frames.send(frame(next)).expect("publish");
+        next += 1;
+        while robot.frames() == 0 && sent.elapsed() < Duration::from_secs(1) {
+            std::thread::sleep(Duration::from_micros(50));
+        }
+        latencies.push(sent.elapsed());
+    }
+    latencies.sort();
+    eprintln!(
+        "detection published to command frame on the pty: median {:?}, 90th percentile {:?}",
+        latencies[50], latencies[90]
+    );
+
+    let out = stop(second);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let notices = String::from_utf8_lossy(&out.stderr);
+    assert!(notices.contains("removed what 1 dead node(s) left behind"), "{notices}");
+    // The brain's log: closed whole on SIGTERM, and it replays with no difference.
+    let logged = LoggedMatch::read(&second_log).expect("the restarted brain's log");
+    assert!(logged.ticks.len() >= 130 && logged.cut_short.is_none(), "{} ticks", logged.ticks.len());
+    assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
+    let out = stop(radio);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("reconnects 0"), "the radio ran on through the brain's restart: {stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_viewer_stage_says_it_is_not_built() {
+    let out = Command::new(env!("CARGO_BIN_EXE_cmunited")).args(["node", "viewer"]).output().expect("run");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not built yet"));
+}
