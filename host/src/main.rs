@@ -508,9 +508,11 @@ where
         if let Err(e) = sent {
             tracing::debug!("tick unsent: {e}");
         }
-        // The log is the brain's input, written after the tick (the commands first).
+        // The log is the brain's input, written after the tick (the commands first), and the
+        // telemetry the radio heard.
+        let heard = sent.map_or(&[][..], |r| &r.telemetry[..]);
         if log_error.is_none()
-            && let Err(e) = log.tick(input, brain)
+            && let Err(e) = log.tick(input, brain).and_then(|()| log.telemetry(input.t_s(), heard))
         {
             log_error = Some(e);
         }

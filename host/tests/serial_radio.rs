@@ -162,8 +162,11 @@ fn frames_arrive_byte_exact_and_an_unplug_loses_no_tick() {
     master.write_all(other.to_wire(&mut wire)).expect("another team's");
     master.flush().expect("flush");
     std::thread::sleep(Duration::from_millis(20));
-    radio.send(&tick(60)).expect("up");
+    let report = radio.send(&tick(60)).expect("up");
     assert_eq!(radio.telemetry(), &[t]);
+    // The tick's report carries what was heard since the last tick, once.
+    assert_eq!(&report.telemetry[..], &[t]);
+    assert!(radio.send(&tick(61)).expect("up").telemetry.is_empty());
     assert_eq!((radio.stats().telemetry_frames, radio.stats().telemetry_rejected), (1, 1));
     let _ = std::fs::remove_file(&link);
 }
@@ -297,6 +300,11 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
     let log = link.with_file_name("match.mcap");
     let _ = std::fs::remove_file(&log);
     let (mut master, _held) = plug_held(&link);
+    // A robot has answered before the match starts: its telemetry goes into the log.
+    let heard = proto::Telemetry { team: 2, robot_id: 1, battery_mv: 7350, ..proto::Telemetry::default() };
+    let mut wire = [0; proto::uplink::MAX_WIRE_LEN];
+    master.write_all(heard.to_wire(&mut wire)).expect("the robot answers");
+    master.flush().expect("flush");
     let (camera, radio) = (file.to_str().expect("path"), link.to_str().expect("path"));
     let args = [
         "match",
@@ -324,6 +332,18 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
     assert!(stdout.contains(&format!("log: {}", log.display())), "{stdout}");
     let logged = LoggedMatch::read(&log).expect("the match's log");
     assert_eq!((logged.ticks.len(), logged.cut_short.as_deref()), (20, None));
+    let bytes_of_log = std::fs::read(&log).expect("the log");
+    let telemetry: Vec<serde_json::Value> = mcap::MessageStream::new(&bytes_of_log)
+        .expect("mcap")
+        .map(|m| m.expect("a message"))
+        .filter(|m| m.channel.topic == "/telemetry")
+        .map(|m| serde_json::from_slice(&m.data).expect("json"))
+        .collect();
+    assert_eq!(telemetry.len(), 1, "{telemetry:?}");
+    assert_eq!(
+        (telemetry[0]["robot_id"].as_u64(), telemetry[0]["battery_mv"].as_u64()),
+        (Some(1), Some(7350))
+    );
     assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
     let _ = std::fs::remove_file(&log);
     // The same match from one configuration file, no flags but the file (and the log).

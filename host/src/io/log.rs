@@ -83,8 +83,22 @@ pub mod topics {
     /// The team's plan (JSON, schema `cmunited.Team`): each robot's role, the chosen action
     /// with Table 1's chances, time and value, the passive attackers' places (field frame).
     pub const TEAM: &str = "/team";
+    /// What a robot reported over the radio (JSON, schema `cmunited.Telemetry`), as it came.
+    pub const TELEMETRY: &str = "/telemetry";
     /// The metadata record that holds the brain's configuration (TOML) and the build.
     pub const BRAIN_METADATA: &str = "brain";
+}
+
+/// One robot's telemetry as logged.
+#[derive(Debug, Serialize)]
+struct TelemetryMsg {
+    robot_id: u8,
+    battery_mv: u16,
+    kicker_ready: bool,
+    last_seq: u16,
+    frames_accepted: u32,
+    frames_rejected: u32,
+    hw_errors: u32,
 }
 
 /// A detection frame as logged (the numbers widened to f64, exactly).
@@ -206,13 +220,14 @@ enum Channel {
     Events,
     Game,
     Team,
+    Telemetry,
 }
 
 /// An open match log.
 pub struct MatchLog {
     path: PathBuf,
     writer: Option<mcap::Writer<BufWriter<File>>>,
-    channels: [u16; 6],
+    channels: [u16; 7],
     sequence: u32,
     last_game: Option<GameState>,
 }
@@ -285,6 +300,19 @@ impl MatchLog {
                 &["command", "goals_yellow", "goals_blue", "yellow_attacks", "for_team"],
             )?,
             channel(topics::TEAM, "cmunited.Team", &["roles", "action", "places"])?,
+            channel(
+                topics::TELEMETRY,
+                "cmunited.Telemetry",
+                &[
+                    "robot_id",
+                    "battery_mv",
+                    "kicker_ready",
+                    "last_seq",
+                    "frames_accepted",
+                    "frames_rejected",
+                    "hw_errors",
+                ],
+            )?,
         ];
         let config = brain.to_toml().map_err(|e| io(&e))?;
         let metadata = BTreeMap::from([
@@ -336,6 +364,27 @@ impl MatchLog {
         self.scene(t, world, brain.team(), us, sign, path.as_ref())?;
         self.write(Channel::Team, t, &team_message(brain.team(), sign))?;
         self.write(Channel::Commands, t, &CommandsMsg::from(&brain.output().commands))
+    }
+
+    /// Logs the telemetry that came back from the robots at `t_s` (the tick's time), a message
+    /// a robot.
+    ///
+    /// # Errors
+    /// The file could not be written.
+    pub fn telemetry(&mut self, t_s: f64, heard: &[proto::Telemetry]) -> Result<(), LogError> {
+        for t in heard {
+            let m = TelemetryMsg {
+                robot_id: t.robot_id,
+                battery_mv: t.battery_mv,
+                kicker_ready: t.kicker_ready,
+                last_seq: t.last_seq,
+                frames_accepted: t.frames_accepted,
+                frames_rejected: t.frames_rejected,
+                hw_errors: t.hw_errors,
+            };
+            self.write(Channel::Telemetry, t_s, &m)?;
+        }
+        Ok(())
     }
 
     /// Logs the brain's beliefs as a scene (field frame: `world`'s beliefs are in its attacking

@@ -96,6 +96,8 @@ pub struct SerialRadio {
     backoff: Duration,
     decoder: FrameDecoder<{ uplink::MAX_WIRE_LEN }>,
     telemetry: heapless::Vec<Telemetry, { proto::MAX_ROBOTS }>,
+    /// Telemetry heard since the last tick's frame went out (the latest of each robot).
+    heard: heapless::Vec<Telemetry, { proto::MAX_ROBOTS }>,
     stats: SerialStats,
     last_error: Option<String>,
 }
@@ -130,6 +132,7 @@ impl SerialRadio {
             backoff: first,
             decoder: FrameDecoder::new(),
             telemetry: heapless::Vec::new(),
+            heard: heapless::Vec::new(),
             stats: SerialStats::default(),
             last_error: None,
             config,
@@ -175,17 +178,13 @@ impl SerialRadio {
                     return;
                 }
             };
-            let (team, telemetry, stats) = (self.team_link_id, &mut self.telemetry, &mut self.stats);
+            let (team, stats) = (self.team_link_id, &mut self.stats);
+            let (telemetry, heard) = (&mut self.telemetry, &mut self.heard);
             self.decoder.feed(&buf[..n], |framed| match Telemetry::from_framed(framed, team) {
                 Ok(t) => {
                     stats.telemetry_frames += 1;
-                    match telemetry.iter_mut().find(|o| o.robot_id == t.robot_id) {
-                        Some(slot) => *slot = t,
-                        // More robots than a team has: the first ones heard are kept.
-                        None => {
-                            let _ = telemetry.push(t);
-                        }
-                    }
+                    keep_latest(telemetry, t);
+                    keep_latest(heard, t);
                 }
                 Err(_) => stats.telemetry_rejected += 1,
             });
@@ -266,6 +265,17 @@ pub fn bench_test(
     Some(set)
 }
 
+/// Keeps `t` as its robot's latest in `list` (more robots than a team has: the first ones heard
+/// are kept).
+fn keep_latest(list: &mut heapless::Vec<Telemetry, { proto::MAX_ROBOTS }>, t: Telemetry) {
+    match list.iter_mut().find(|o| o.robot_id == t.robot_id) {
+        Some(slot) => *slot = t,
+        None => {
+            let _ = list.push(t);
+        }
+    }
+}
+
 impl CommandSink for SerialRadio {
     /// Writes the tick's frame; first reads any telemetry waiting, and opens the port again
     /// when it is down and due.
@@ -287,6 +297,6 @@ impl CommandSink for SerialRadio {
             return Err(self.down());
         }
         self.stats.frames_sent += 1;
-        Ok(SinkReport { rejected })
+        Ok(SinkReport { rejected, telemetry: core::mem::take(&mut self.heard) })
     }
 }

@@ -23,6 +23,9 @@ pub struct SinkReport {
     /// Robots whose command could not be sent (non-finite numbers, or more robots than one
     /// frame addresses); their firmware holds its previous command until its failsafe.
     pub rejected: heapless::Vec<u8, { proto::msg::MAX_COMMANDS }>,
+    /// Telemetry that came back from the robots since the last tick (a radio's; the latest of
+    /// each robot).
+    pub telemetry: heapless::Vec<proto::Telemetry, { proto::MAX_ROBOTS }>,
 }
 
 /// Something that takes one tick's commands: a radio, a simulator, a log.
@@ -53,6 +56,6 @@ impl<W: FnMut(&[u8]) -> Result<(), SinkError>> CommandSink for ProtoSink<W> {
     fn send(&mut self, commands: &CommandSet) -> Result<SinkReport, SinkError> {
         let Packed { bytes, rejected } = self.packer.pack(commands);
         (self.write)(&bytes)?;
-        Ok(SinkReport { rejected })
+        Ok(SinkReport { rejected, ..SinkReport::default() })
     }
 }

@@ -51,7 +51,7 @@ impl CommandSink for SimRadio<'_> {
     fn send(&mut self, commands: &CommandSet) -> Result<SinkReport, SinkError> {
         let packed = self.packer.pack(commands);
         self.sim.send_radio(self.team, &packed.bytes);
-        Ok(SinkReport { rejected: packed.rejected })
+        Ok(SinkReport { rejected: packed.rejected, ..SinkReport::default() })
     }
 }
 
