@@ -193,11 +193,12 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, heading: f32, block
     {
         return Keeping::Save { entry };
     }
-    // A ball behind the goalie's line, in the mouth: blocked on the line where it is (as a
-    // cover the goalie would keep a corner's reach off it and leave its way in open).
+    // A ball behind the goalie's line or too near it to clear, in the mouth: blocked on the line
+    // where it is (as a cover the goalie would keep a corner's reach off it and leave its way
+    // in open).
     let x = line_x(cfg, scene);
     let hg = scene.field.half_goal();
-    if scene.ball.x < x && scene.ball.y.abs() < hg + cfg.post_margin_m {
+    if scene.ball.x < x + cfg.clear_depth_m && scene.ball.y.abs() < hg + cfg.post_margin_m {
         // Within its corners' reach and not heading along the line, the goalie cannot drive
         // along it without turning, and a turn sweeps the ball in: it holds still.
         let reach = scene.robot.radius_m() + scene.ball_radius_m + cfg.pinned_gap_m;
@@ -302,6 +303,13 @@ mod tests {
                 }
             });
         }
+        // Nor is a ball in front of the line but nearer it than a clear needs.
+        let near =
+            -hx + crate::geom::RobotModel::CMUNITED99.half_size_m + cfg.line_gap_m + 0.5 * cfg.clear_depth_m;
+        scene_with(Vec2::new(near, 0.1), Vec2::ZERO, |s| {
+            assert!(s.ball.x > line_x(&cfg, s), "in front of the line");
+            assert!(matches!(keep(&cfg, s, Vec2::new(-1.28, 0.0), ALONG, &[]), Keeping::Save { .. }))
+        });
         // Outside the mouth (beyond the post margin) it is not.
         scene_with(Vec2::new(-hx + 0.03, 0.35), Vec2::ZERO, |s| {
             assert!(!matches!(keep(&cfg, s, Vec2::new(-1.28, 0.0), ALONG, &[]), Keeping::Save { .. }))
