@@ -163,16 +163,34 @@ impl Camera {
     }
 
     /// [`Camera::project`] with the rotation worked out once, for projecting many points; also
-    /// `None` for points so far off the axis that the lens model folds back (where its radius
-    /// r·(1 + k1·r² + k2·r⁴) stops growing with r: such a point would land back in the image).
+    /// `None` for points so far off the axis that the lens model has folded back (beyond where
+    /// its radius r·(1 + k1·r² + k2·r⁴) first stops growing with r: such a point would land back
+    /// in the image).
     pub fn projector(&self) -> impl Fn(Vec3) -> Option<Vec2> + '_ {
         let to_camera = self.rotation_matrix();
+        let fold_r2 = self.fold_r2();
         move |p| {
             let c = to_camera * (p - Vec3::from(self.position));
             let r2 = Vec2::new(c.x, c.y).length_squared() / (c.z * c.z);
-            let growing = 1.0 + 3.0 * self.k1 * r2 + 5.0 * self.k2 * r2 * r2 > 0.0;
-            if growing { self.pixel_of(c) } else { None }
+            if r2 < fold_r2 { self.pixel_of(c) } else { None }
         }
+    }
+
+    /// The smallest r² (normalised image plane) where the distorted radius stops growing: the
+    /// first positive root of 1 + 3·k1·s + 5·k2·s² (infinity when it has none).
+    fn fold_r2(&self) -> f32 {
+        let (a, b) = (5.0 * self.k2, 3.0 * self.k1);
+        let roots = if a.abs() < 1e-12 {
+            [if b < 0.0 { -1.0 / b } else { f32::INFINITY }, f32::INFINITY]
+        } else {
+            let disc = b * b - 4.0 * a;
+            if disc < 0.0 {
+                [f32::INFINITY; 2]
+            } else {
+                [(-b - disc.sqrt()) / (2.0 * a), (-b + disc.sqrt()) / (2.0 * a)]
+            }
+        };
+        roots.into_iter().filter(|s| *s > 0.0).fold(f32::INFINITY, f32::min)
     }
 
     /// The pixel where point `c` of the camera frame is seen.
@@ -247,6 +265,14 @@ mod tests {
         let folded = c.project(far).expect("in front of the camera");
         assert!(folded.x > 0.0 && folded.x < 640.0 && folded.y > 0.0 && folded.y < 480.0, "{folded}");
         assert_eq!(project(far), None);
+        // k1 < 0 and k2 > 0: the radius stops growing at r² = 1.07 and grows again past 3.73;
+        // a point past the second root is refused too (it lands back in the image as well).
+        let wild = Camera { k1: -0.4, k2: 0.05, ..c };
+        let project = wild.projector();
+        let r = 2.0 * 3.0; // r² = 4 at 3 m down
+        assert!(wild.project(Vec3::new(r, 0.0, 0.0)).is_some());
+        assert_eq!(project(Vec3::new(r, 0.0, 0.0)), None);
+        assert!(project(Vec3::new(0.9 * 3.0, 0.0, 0.0)).is_some(), "r² = 0.81 is before the fold");
     }
 
     #[test]

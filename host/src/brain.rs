@@ -78,6 +78,15 @@ pub enum Note {
         /// Our robot.
         id: u8,
     },
+    /// A frame came from before the brain's present by more than [`CLOCK_RESTART_S`]: its
+    /// source started again on a clock of its own (a vision process restarted). The world model
+    /// starts afresh from this frame, as filters that only take newer frames would ignore it.
+    ClockRestarted {
+        /// The brain's present before, s.
+        from_s: f64,
+        /// The frame's time, s.
+        to_s: f64,
+    },
     /// More of our robots than the output or the brain's state holds: this one got no command.
     RobotDropped {
         /// Our robot.
@@ -96,6 +105,9 @@ pub enum Note {
         point: Vec2,
     },
 }
+
+/// A frame this much older than the brain's present, s, means its source's clock started again.
+pub const CLOCK_RESTART_S: f64 = 1.0;
 
 /// The brain's configuration: a tree of named values with units, loadable from TOML.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -444,6 +456,11 @@ impl Brain {
                 GameCommand::Halt
             }
         };
+        if frame.t_capture_s < self.world.now_s - CLOCK_RESTART_S {
+            let c = &self.config;
+            self.output.note(Note::ClockRestarted { from_s: self.world.now_s, to_s: frame.t_capture_s });
+            self.world = WorldModel::new(c.world, c.robot, c.field);
+        }
         self.world.update(frame, self.config.team, self.attack_sign, received_s);
         let now = self.world.now_s;
         if let Some(b) = self.world.ball {
@@ -779,6 +796,28 @@ mod tests {
         let out = run(&mut b, &GameState::new(GameCommand::Halt, 1.0), 1);
         let c = out.commands.commands()[0];
         assert_eq!((c.left_m_s, c.right_m_s, c.kick()), (0.0, 0.0, None));
+    }
+
+    #[test]
+    fn a_source_that_starts_its_clock_again_restarts_the_world_model_with_a_note() {
+        let mut b = chasing();
+        // An hour of frames, then a vision process started again: its frames from 0 s.
+        for i in 0..10 {
+            b.tick(&frame(3600.0 + f64::from(i) / 60.0), &GameState::RUNNING);
+        }
+        let out = b.tick(&frame(0.5), &GameState::RUNNING).clone();
+        assert!(
+            out.notes.iter().any(|n| matches!(n, Note::ClockRestarted { to_s, .. } if *to_s == 0.5)),
+            "{out:?}"
+        );
+        // The new frames are taken, not ignored as older than the old present.
+        let out = run(&mut b, &GameState::RUNNING, 20);
+        assert!(b.world().now_s < 1.0, "{}", b.world().now_s);
+        let c = out.commands.commands()[0];
+        assert!(c.left_m_s > 0.1 && c.right_m_s > 0.1, "drives at the ball again: {c:?}");
+        // A frame a little late (within the limit) is no restart.
+        let out = b.tick(&frame(0.2), &GameState::RUNNING).clone();
+        assert!(!out.notes.iter().any(|n| matches!(n, Note::ClockRestarted { .. })), "{out:?}");
     }
 
     #[test]

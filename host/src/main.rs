@@ -92,6 +92,8 @@ enum Command {
     /// `<bus-prefix>/detections`, `/commands`): `vision` (camera → detections), `brain`
     /// (detections → commands, the match logged), `radio` (commands → serial radio). Each takes
     /// `match`'s options and configuration; each can stop and start again while the others run.
+    /// The bus keeps no history: a recorded frames file is published as fast as it reads, and a
+    /// frame no brain has taken in time is dropped (a camera's rate is the pace).
     Node {
         /// The stage.
         #[arg(value_enum)]
@@ -621,8 +623,9 @@ mod node {
             }
             Stage::Brain => {
                 let (brain_config, game, side) = setup.brain(a)?;
-                let (log, log_path) = setup.log(a, &brain_config)?;
+                // The bus first: a log is made only for a brain that can run.
                 let bus = open("brain")?;
+                let (log, log_path) = setup.log(a, &brain_config)?;
                 let mut source = BusDetections::new(&bus)?;
                 let mut sink = BusCommands::new(&bus)?;
                 tracing::info!(

@@ -26,8 +26,9 @@ const NOISE_SEED: u64 = 0x5EED_0FC0_FFEE;
 const NOISY_FIELDS: usize = 4;
 
 /// The objects' pixel noise comes from a pool this long (bytes), from a place each frame's draw
-/// picks: small enough to stay in the cache beside the frame, long enough (about 13 rows) that
-/// no two objects in a row's reach share it.
+/// picks: small enough to stay in the cache beside the frame. Rows repeat it every 12.8 rows'
+/// length (at 640 px, rows 64 apart get the same noise at the same columns): harmless for
+/// vision, which never compares pixels across rows.
 const OBJECT_NOISE_BYTES: usize = 16_384;
 
 /// The light levels each colour's shade is worked out at once, from the image's centre to its

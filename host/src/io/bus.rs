@@ -51,6 +51,7 @@ impl Topic for CommandSet {
     const NAME: &'static str = "commands";
 }
 
+/// (No stage publishes the game state yet: a referee stage will.)
 impl Topic for GameState {
     const NAME: &'static str = "game";
 }
@@ -202,6 +203,10 @@ impl<T: Topic> Subscriber<T> {
     /// # Errors
     /// Shared memory failed.
     pub fn next(&self, bus: &Bus) -> Result<Option<T>, BusError> {
+        // Asked to stop is looked at first, so that a steady stream cannot hold a stage up.
+        if !bus.wait(Duration::ZERO) {
+            return Ok(None);
+        }
         loop {
             if let Some(m) = self.receive()? {
                 return Ok(Some(m));

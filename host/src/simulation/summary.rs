@@ -52,6 +52,9 @@ pub enum EventOut {
     GameStateRefused { reason: String },
     /// More of our robots than the brain holds; this one got no command.
     RobotDropped { robot: u8 },
+    /// A frame from well before the brain's present: its source's clock started again, and the
+    /// world model with it.
+    ClockRestarted { from: f64, to: f64 },
     /// A command with a non-finite number; the robot was stopped instead.
     CommandRefused { robot: u8 },
     /// The brain's ball (field frame) at a tick, estimated for `t_estimate`, beside the true
@@ -101,6 +104,9 @@ impl EventOut {
                 Self::GameStateRefused { reason: error.to_string() }
             }
             Event::Brain(Note::RobotDropped { id }) => Self::RobotDropped { robot: id },
+            Event::Brain(Note::ClockRestarted { from_s, to_s }) => {
+                Self::ClockRestarted { from: from_s, to: to_s }
+            }
             Event::Brain(Note::CommandRefused { id }) => Self::CommandRefused { robot: id },
             Event::Field(SimEvent::Touch { team, id, t }) => Self::Touch { team: color(team), robot: id, t },
             Event::Field(SimEvent::Kick { team, id, t }) => Self::Kick { team: color(team), robot: id, t },

@@ -5,10 +5,11 @@
 //! leaves the least of the goal open; teammates between the ball and the goal (the defenders)
 //! shadow part of it, and the goalie bisects the widest part they leave open (section 4: the
 //! goalkeeper and the defenders cover different angles). A slow ball in our box it clears, away
-//! from our goal; a ball already behind its line, in the goal mouth, it blocks on the line at the
-//! ball (it cannot get behind it, and keeping off it would leave its way in open). A ball
-//! pinned between it and an opponent it holds, standing still as a wall: turning to clear it
-//! lets it squeeze past into our goal (the scrums at our goal line).
+//! from our goal; a ball already behind its line, or too near it to clear, in the goal mouth, it
+//! blocks on the line at the ball (it cannot get behind it, and keeping off it would leave its
+//! way in open). It holds still, as a wall, by a ball pinned between it and an opponent, and by
+//! a ball behind its line within its corners' reach when it is not heading along the line:
+//! turning there sweeps the ball in, or lets it squeeze past (the scrums at our goal line).
 
 use super::{Scene, angles};
 use crate::{geom::Vec2, skills::Task};
@@ -45,7 +46,8 @@ pub struct GoalkeeperConfig {
     pub pinned_gap_m: f32,
     /// The goalie counts as heading along its line within this angle of it, degrees: only then
     /// can it drive along the line next to a ball behind it; otherwise it holds still while the
-    /// ball is within its corners' reach (turning would sweep the ball in).
+    /// ball is within its corners' reach (turning would sweep the ball in). 90 turns the hold
+    /// off.
     pub along_line_deg: f32,
 }
 
@@ -85,7 +87,8 @@ pub enum Keeping {
         /// Where the kick aims, m.
         target: Vec2,
     },
-    /// The ball pinned between the goalie and an opponent: standing still as a wall.
+    /// Standing still as a wall: the ball pinned between the goalie and an opponent, or behind
+    /// its line within reach of its corners while it is not heading along the line.
     Hold,
 }
 
@@ -202,7 +205,11 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, heading: f32, block
         // Within its corners' reach and not heading along the line, the goalie cannot drive
         // along it without turning, and a turn sweeps the ball in: it holds still.
         let reach = scene.robot.radius_m() + scene.ball_radius_m + cfg.pinned_gap_m;
-        if (scene.ball - me).length() < reach && heading.sin().abs() < cfg.along_line_deg.to_radians().cos() {
+        let behind = scene.ball.x < x;
+        if behind
+            && (scene.ball - me).length() < reach
+            && heading.sin().abs() < cfg.along_line_deg.to_radians().cos()
+        {
             return Keeping::Hold;
         }
         return Keeping::Save { entry: Vec2::new(x, scene.ball.y.clamp(-hg, hg)) };
@@ -224,6 +231,13 @@ mod tests {
 
     /// Heading along the goal line.
     const ALONG: f32 = core::f32::consts::FRAC_PI_2;
+
+    /// The goalie's line on the RoboCup-99 field with our robot, m.
+    fn line_x_default(cfg: &GoalkeeperConfig) -> f32 {
+        -crate::geom::FieldGeometry::ROBOCUP99.half_length()
+            + crate::geom::RobotModel::CMUNITED99.half_size_m
+            + cfg.line_gap_m
+    }
 
     #[test]
     fn with_no_shot_the_goalie_bisects_the_goal_on_its_arc() {
@@ -304,8 +318,7 @@ mod tests {
             });
         }
         // Nor is a ball in front of the line but nearer it than a clear needs.
-        let near =
-            -hx + crate::geom::RobotModel::CMUNITED99.half_size_m + cfg.line_gap_m + 0.5 * cfg.clear_depth_m;
+        let near = line_x_default(&cfg) + 0.5 * cfg.clear_depth_m;
         scene_with(Vec2::new(near, 0.1), Vec2::ZERO, |s| {
             assert!(s.ball.x > line_x(&cfg, s), "in front of the line");
             assert!(matches!(keep(&cfg, s, Vec2::new(-1.28, 0.0), ALONG, &[]), Keeping::Save { .. }))
@@ -334,6 +347,12 @@ mod tests {
         });
         // Out of its corners' reach, it goes to block it whatever its heading.
         scene_with(Vec2::new(-hx + 0.02, -0.25), Vec2::ZERO, |s| {
+            assert!(matches!(keep(&cfg, s, me, 0.0, &[]), Keeping::Save { .. }));
+        });
+        // In front of its line (too near it to clear), it blocks it whatever its heading: only
+        // a ball behind the line is held.
+        scene_with(Vec2::new(line_x_default(&cfg) + 0.02, -0.06), Vec2::ZERO, |s| {
+            assert!(s.ball.x > line_x(&cfg, s));
             assert!(matches!(keep(&cfg, s, me, 0.0, &[]), Keeping::Save { .. }));
         });
     }
