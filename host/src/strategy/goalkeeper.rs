@@ -5,8 +5,8 @@
 //! leaves the least of the goal open; teammates between the ball and the goal (the defenders)
 //! shadow part of it, and the goalie bisects the widest part they leave open (section 4: the
 //! goalkeeper and the defenders cover different angles). A slow ball in our box it clears, away
-//! from our goal; a ball already behind its line, or too near it to clear, in the goal mouth, it
-//! blocks on the line at the ball (it cannot get behind it, and keeping off it would leave its
+//! from our goal; a ball already behind its line, in the goal mouth, it blocks on the line at
+//! the ball (it cannot get behind it, and keeping off it would leave its
 //! way in open). It holds still, as a wall, by a ball pinned between it and an opponent, and by
 //! a ball behind its line within its corners' reach when it is not heading along the line:
 //! turning there sweeps the ball in, or lets it squeeze past (the scrums at our goal line).
@@ -196,20 +196,17 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, heading: f32, block
     {
         return Keeping::Save { entry };
     }
-    // A ball behind the goalie's line or too near it to clear, in the mouth: blocked on the line
-    // where it is (as a cover the goalie would keep a corner's reach off it and leave its way
-    // in open).
+    // A ball behind the goalie's line, in the mouth: blocked on the line where it is (as a
+    // cover the goalie would keep a corner's reach off it and leave its way in open). Not a
+    // ball in front of the line, however near: a goalie coming from upfield would drive
+    // through it to the line.
     let x = line_x(cfg, scene);
     let hg = scene.field.half_goal();
-    if scene.ball.x < x + cfg.clear_depth_m && scene.ball.y.abs() < hg + cfg.post_margin_m {
+    if scene.ball.x < x && scene.ball.y.abs() < hg + cfg.post_margin_m {
         // Within its corners' reach and not heading along the line, the goalie cannot drive
         // along it without turning, and a turn sweeps the ball in: it holds still.
         let reach = scene.robot.radius_m() + scene.ball_radius_m + cfg.pinned_gap_m;
-        let behind = scene.ball.x < x;
-        if behind
-            && (scene.ball - me).length() < reach
-            && heading.sin().abs() < cfg.along_line_deg.to_radians().cos()
-        {
+        if (scene.ball - me).length() < reach && heading.sin().abs() < cfg.along_line_deg.to_radians().cos() {
             return Keeping::Hold;
         }
         return Keeping::Save { entry: Vec2::new(x, scene.ball.y.clamp(-hg, hg)) };
@@ -317,11 +314,11 @@ mod tests {
                 }
             });
         }
-        // Nor is a ball in front of the line but nearer it than a clear needs.
+        // A ball in front of the line, however near, is not: the goalie would drive through it.
         let near = line_x_default(&cfg) + 0.5 * cfg.clear_depth_m;
         scene_with(Vec2::new(near, 0.1), Vec2::ZERO, |s| {
             assert!(s.ball.x > line_x(&cfg, s), "in front of the line");
-            assert!(matches!(keep(&cfg, s, Vec2::new(-1.28, 0.0), ALONG, &[]), Keeping::Save { .. }))
+            assert!(!matches!(keep(&cfg, s, Vec2::new(-1.0, 0.05), ALONG, &[]), Keeping::Save { .. }))
         });
         // Outside the mouth (beyond the post margin) it is not.
         scene_with(Vec2::new(-hx + 0.03, 0.35), Vec2::ZERO, |s| {
@@ -349,11 +346,10 @@ mod tests {
         scene_with(Vec2::new(-hx + 0.02, -0.25), Vec2::ZERO, |s| {
             assert!(matches!(keep(&cfg, s, me, 0.0, &[]), Keeping::Save { .. }));
         });
-        // In front of its line (too near it to clear), it blocks it whatever its heading: only
-        // a ball behind the line is held.
+        // In front of its line it does not stand still (only a ball behind the line is held).
         scene_with(Vec2::new(line_x_default(&cfg) + 0.02, -0.06), Vec2::ZERO, |s| {
             assert!(s.ball.x > line_x(&cfg, s));
-            assert!(matches!(keep(&cfg, s, me, 0.0, &[]), Keeping::Save { .. }));
+            assert_ne!(keep(&cfg, s, me, 0.0, &[]), Keeping::Hold);
         });
     }
 
