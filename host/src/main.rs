@@ -562,18 +562,23 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         log_path.display()
     );
     let stats = play_logged(&mut source, &mut radio, brain_config, &game, log, &stop)?;
-    let s = radio.stats();
     println!(
-        "ticks {}, frames refused {}, ticks unsent {}; radio: frames sent {}, failures {}, reconnects {}, telemetry {}",
+        "ticks {}, frames refused {}, ticks unsent {}; {}",
         stats.ticks,
         stats.frames_refused,
         stats.ticks_unsent,
-        s.frames_sent,
-        s.failures,
-        s.reconnects,
-        s.telemetry_frames
+        radio_summary(&radio)
     );
     Ok(())
+}
+
+/// What the serial radio did, for the summary line `match` and `node radio` print.
+fn radio_summary(radio: &host::io::serial::SerialRadio) -> String {
+    let s = radio.stats();
+    format!(
+        "radio: frames sent {}, failures {}, reconnects {}, telemetry {}",
+        s.frames_sent, s.failures, s.reconnects, s.telemetry_frames
+    )
 }
 
 /// `node`: one stage of the match on the process bus.
@@ -652,11 +657,7 @@ mod node {
                         unsent += 1;
                     }
                 }
-                let s = radio.stats();
-                println!(
-                    "ticks unsent {unsent}; radio: frames sent {}, failures {}, reconnects {}, telemetry {}",
-                    s.frames_sent, s.failures, s.reconnects, s.telemetry_frames
-                );
+                println!("ticks unsent {unsent}; {}", super::radio_summary(&radio));
             }
             Stage::Viewer => anyhow::bail!("node viewer: the live viewer is not built yet"),
         }

@@ -20,8 +20,7 @@ const NOISE_SEED: u64 = 0x5EED_0FC0_FFEE;
 /// How many noisy empty fields a renderer draws once; a frame starts as a copy of one of
 /// them, picked by its stream's draw. A copy is what makes the pixel loop fast (laying the noise
 /// on each frame cost more than all the objects); each field costs a frame's memory, and
-/// copying from more of them is slower (4: 107 µs a frame, 8: 127 µs; the noise laid on each
-/// frame: 180 µs). Two frames in a row have the same noise on the empty field one time in four;
+/// copying from more of them is slower (they fall out of the cache). Two frames in a row have the same noise on the empty field one time in four;
 /// vision never compares frames pixel by pixel.
 const NOISY_FIELDS: usize = 4;
 

@@ -186,18 +186,6 @@ impl<T: Topic> Subscriber<T> {
         self.port.receive().map(|s| s.map(|s| *s)).map_err(|e| failed(T::NAME)(&e))
     }
 
-    /// The newest message waiting, if any (older ones dropped).
-    ///
-    /// # Errors
-    /// Shared memory failed.
-    pub fn latest(&self) -> Result<Option<T>, BusError> {
-        let mut last = None;
-        while let Some(m) = self.receive()? {
-            last = Some(m);
-        }
-        Ok(last)
-    }
-
     /// The next message, waiting for it on `bus`; `None` once the process was asked to stop.
     ///
     /// # Errors

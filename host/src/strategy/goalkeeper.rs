@@ -180,9 +180,10 @@ pub fn bisector_point(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) 
 pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, heading: f32, blockers: &[Vec2]) -> Keeping {
     let side = if scene.ball.y >= 0.0 { 1.0 } else { -1.0 };
     let clear = Keeping::Clear { target: Vec2::new(0.0, side * scene.field.half_width()) };
+    let x = line_x(cfg, scene);
     // A ball on the goalie's line or behind it cannot be got behind: it is blocked, not cleared
     // (turning round next to it would sweep it in with a corner).
-    let clearable = in_box(cfg, scene, scene.ball) && scene.ball.x > line_x(cfg, scene) + cfg.clear_depth_m;
+    let clearable = in_box(cfg, scene, scene.ball) && scene.ball.x > x + cfg.clear_depth_m;
     let touching = |p: Vec2| {
         (p - scene.ball).length() < scene.robot.half_size_m + scene.ball_radius_m + cfg.pinned_gap_m
     };
@@ -200,7 +201,6 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, heading: f32, block
     // cover the goalie would keep a corner's reach off it and leave its way in open). Not a
     // ball in front of the line, however near: a goalie coming from upfield would drive
     // through it to the line.
-    let x = line_x(cfg, scene);
     let hg = scene.field.half_goal();
     if scene.ball.x < x && scene.ball.y.abs() < hg + cfg.post_margin_m {
         // Within its corners' reach and not heading along the line, the goalie cannot drive
