@@ -36,6 +36,8 @@ enum Command {
         /// through our vision.
         #[arg(long, value_enum, default_value_t = Seeing::Detections)]
         vision: Seeing,
+        #[command(flatten)]
+        viewer: ViewerArgs,
     },
     /// Run one scenario file headless and print its summary.
     Scenario {
@@ -190,6 +192,31 @@ struct MatchArgs {
     /// `<match.log_dir>/match-<unix ms>.mcap` (`logs/`).
     #[arg(long)]
     log: Option<PathBuf>,
+    #[command(flatten)]
+    viewer: ViewerArgs,
+}
+
+/// The live viewer's options (`play`, `match`, `node viewer`).
+#[derive(Debug, Clone, clap::Args)]
+struct ViewerArgs {
+    /// Serve the live viewer on this address (a page to open in a browser; `--viewer` alone:
+    /// 127.0.0.1:8099; port 0: any free port, printed). With it, `play` runs at real time.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = host::io::viewer::DEFAULT_ADDR)]
+    viewer: Option<std::net::SocketAddr>,
+    /// Let the viewer serve an address off this machine's loopback (the whole network can
+    /// then watch).
+    #[arg(long, requires = "viewer")]
+    viewer_public: bool,
+}
+
+impl ViewerArgs {
+    /// The viewer asked for, serving (its address printed), for a match on `field`.
+    fn serve(&self, field: &proto::geom::FieldGeometry) -> Result<Option<host::io::viewer::Viewer>> {
+        let Some(addr) = self.viewer else { return Ok(None) };
+        let v = host::io::viewer::Viewer::serve(addr, self.viewer_public, field)?;
+        println!("viewer: {}", v.url());
+        Ok(Some(v))
+    }
 }
 
 /// `tournament merge`.
@@ -304,10 +331,11 @@ fn main() -> Result<()> {
         robots: 5,
         half_s: 60.0,
         vision: Seeing::Detections,
+        viewer: ViewerArgs { viewer: None, viewer_public: false },
     };
     match cli.command.unwrap_or(default) {
-        Command::Play { seed, opponent, robots, half_s, vision } => {
-            play::play(seed, &opponent, robots, half_s, vision == Seeing::Pixels)
+        Command::Play { seed, opponent, robots, half_s, vision, viewer } => {
+            play::play(seed, &opponent, robots, half_s, vision == Seeing::Pixels, &viewer)
         }
         Command::Scenario { file, seed, json, trace, vision } => {
             play::scenario(&file, seed, json, trace, vision == Seeing::Pixels)
@@ -488,14 +516,16 @@ impl FieldSetup {
     }
 }
 
-/// The brain's loop over `source` into `sink`, each tick logged into `log`, until the source
-/// ends or `stop` is set (after the tick in hand); the log closed whole however it ended.
+/// The brain's loop over `source` into `sink`, each tick logged into `log` and shown to `show`
+/// (the live viewer), until the source ends or `stop` is set (after the tick in hand); the log
+/// closed whole however it ended.
 fn play_logged<S, K>(
     source: &mut S,
     sink: &mut K,
     brain_config: host::BrainConfig,
     game: &proto::msg::GameState,
     mut log: host::io::log::MatchLog,
+    mut show: impl FnMut(&host::io::view::FieldView),
     stop: &std::sync::atomic::AtomicBool,
 ) -> Result<host::runtime::RunStats>
 where
@@ -513,11 +543,15 @@ where
         // The log is the brain's input, written after the tick (the commands first), and the
         // telemetry the radio heard.
         let heard = sent.map_or(&[][..], |r| &r.telemetry[..]);
+        let view = host::io::view::FieldView::of(input, brain);
         if log_error.is_none()
-            && let Err(e) = log.tick(input, brain).and_then(|()| log.telemetry(input.t_s(), heard))
+            && let Err(e) = log
+                .tick(input, &view, &brain.output().commands)
+                .and_then(|()| log.telemetry(input.t_s(), heard))
         {
             log_error = Some(e);
         }
+        show(&view);
         if stop.load(std::sync::atomic::Ordering::Relaxed) {
             std::ops::ControlFlow::Break(())
         } else {
@@ -561,7 +595,9 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         side,
         log_path.display()
     );
-    let stats = play_logged(&mut source, &mut radio, brain_config, &game, log, &stop)?;
+    let viewer = a.viewer.serve(&brain_config.field)?;
+    let show = |v: &host::io::view::FieldView| viewer.as_ref().inspect(|w| w.show(v)).map_or((), |_| ());
+    let stats = play_logged(&mut source, &mut radio, brain_config, &game, log, show, &stop)?;
     println!(
         "ticks {}, frames refused {}, ticks unsent {}; {}",
         stats.ticks,
@@ -640,7 +676,8 @@ mod node {
                 );
                 // Ctrl-C and SIGTERM reach the bus, whose source then ends the loop.
                 let stop = std::sync::atomic::AtomicBool::new(false);
-                let stats = super::play_logged(&mut source, &mut sink, brain_config, &game, log, &stop)?;
+                let stats =
+                    super::play_logged(&mut source, &mut sink, brain_config, &game, log, |_| (), &stop)?;
                 println!("ticks {}", stats.ticks);
             }
             Stage::Radio => {
@@ -758,7 +795,14 @@ mod play {
     };
     use sim::{Opponent, Scenario, SimConfig};
 
-    pub fn play(seed: u64, opponent: &str, robots: u8, half_s: f64, pixels: bool) -> Result<()> {
+    pub fn play(
+        seed: u64,
+        opponent: &str,
+        robots: u8,
+        half_s: f64,
+        pixels: bool,
+        viewer: &super::ViewerArgs,
+    ) -> Result<()> {
         let Some(kind) = Opponent::from_name(opponent) else {
             bail!("--opponent {opponent}: expected idle, chaser or wall")
         };
@@ -782,6 +826,7 @@ mod play {
         if pixels {
             lp = lp.with_pixel_vision(sim::render::RenderConfig::default());
         }
+        let viewer = viewer.serve(&lp.brain.config().field)?;
         let mut log = host::io::log::MatchLog::create(
             &super::new_log_path(Path::new("logs"), &format!("match-seed{seed}"))?,
             lp.brain.config(),
@@ -795,7 +840,16 @@ mod play {
                 if lp.frames != frames
                     && let Some(input) = &lp.last_input
                 {
-                    log.tick(input, &lp.brain)?;
+                    let view = host::io::view::FieldView::of(input, &lp.brain);
+                    log.tick(input, &view, &lp.brain.output().commands)?;
+                    if let Some(v) = &viewer {
+                        v.show(&view);
+                        // Watched, the match plays at real time.
+                        let ahead = lp.sim.time() - started.elapsed().as_secs_f64();
+                        if ahead > 0.0 {
+                            std::thread::sleep(std::time::Duration::from_secs_f64(ahead));
+                        }
+                    }
                 }
             }
             let s = Summary::of(&lp, 0.0);
@@ -1032,7 +1086,7 @@ mod play {
 
     const NO_SIM: &str = "this build has no simulator: rebuild with the `sim` feature";
 
-    pub fn play(_: u64, _: &str, _: u8, _: f64, _: bool) -> Result<()> {
+    pub fn play(_: u64, _: &str, _: u8, _: f64, _: bool, _: &super::ViewerArgs) -> Result<()> {
         bail!(NO_SIM)
     }
     pub fn scenario(_: &Path, _: Option<u64>, _: bool, _: bool, _: bool) -> Result<()> {

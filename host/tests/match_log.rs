@@ -38,7 +38,8 @@ fn play_logged(path: &std::path::Path, half_s: f64) -> (usize, usize) {
         let input = lp.last_input.expect("the input the brain took");
         games += usize::from(last != Some(input.game));
         last = Some(input.game);
-        log.tick(&input, &lp.brain).expect("tick");
+        let view = host::io::view::FieldView::of(&input, &lp.brain);
+        log.tick(&input, &view, &lp.brain.output().commands).expect("tick");
     }
     log.event(lp.sim.time(), "full time").expect("event");
     assert_eq!(log.finish().expect("finish"), path);

@@ -22,14 +22,7 @@ use proto::msg::{
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
-use crate::{
-    BrainConfig,
-    brain::Brain,
-    filter::ball::Trajectory,
-    runtime::TickInput,
-    strategy::{Team, action_selection::Choice},
-    world::WorldModel,
-};
+use crate::{BrainConfig, io::view::FieldView, runtime::TickInput};
 
 /// Why a log could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -344,26 +337,28 @@ impl MatchLog {
             .map_err(|e| LogError::Io { path: self.path.clone(), reason: e.to_string() })
     }
 
-    /// Logs one tick of `brain`, which has just ticked on `input`: the game state when it has
-    /// changed, the detections, the beliefs as a scene (with the ball's predicted path, 0.5 s)
-    /// and the commands, all at the tick's time.
+    /// Logs one tick: its input, the brain's picture of it `view` (as a scene, with the ball's
+    /// predicted path, and the team's roles, action and places) and the `commands` it sent; the
+    /// game state only when it has changed; all at the tick's time.
     ///
     /// # Errors
     /// The file could not be written.
-    pub fn tick(&mut self, input: &TickInput, brain: &Brain) -> Result<(), LogError> {
+    pub fn tick(
+        &mut self,
+        input: &TickInput,
+        view: &FieldView,
+        commands: &CommandSet,
+    ) -> Result<(), LogError> {
         let t = input.t_s();
         if self.last_game != Some(input.game) {
             self.write(Channel::Game, t, &input.game)?;
             self.last_game = Some(input.game);
         }
         self.write(Channel::Detections, t, &DetectionsMsg::of(&input.frame, input.received_s))?;
-        let us = brain.config().team;
-        let world = brain.world();
-        let path = world.ball_trajectory(0.5, 0.02);
-        let sign = input.game.attack_sign(us).unwrap_or(1.0);
-        self.scene(t, world, brain.team(), us, sign, path.as_ref())?;
-        self.write(Channel::Team, t, &team_message(brain.team(), sign))?;
-        self.write(Channel::Commands, t, &CommandsMsg::from(&brain.output().commands))
+        self.write(Channel::Scene, t, &scene(view))?;
+        self.write(Channel::Team, t, &json!({ "roles": view.ours.iter().filter_map(|r| r.role.map(|role| json!({ "id": r.id, "role": role }))).collect::<Vec<_>>(),
+                                              "action": view.action, "places": view.places }))?;
+        self.write(Channel::Commands, t, &CommandsMsg::from(commands))
     }
 
     /// Logs the telemetry that came back from the robots at `t_s` (the tick's time), a message
@@ -385,83 +380,6 @@ impl MatchLog {
             self.write(Channel::Telemetry, t_s, &m)?;
         }
         Ok(())
-    }
-
-    /// Logs the brain's beliefs as a scene (field frame: `world`'s beliefs are in its attacking
-    /// frame, turned back by `attack_sign`), our team `us`, with the ball's predicted path.
-    ///
-    /// # Errors
-    /// The file could not be written.
-    fn scene(
-        &mut self,
-        t_s: f64,
-        world: &WorldModel,
-        team: &Team,
-        us: TeamColor,
-        attack_sign: f32,
-        path: Option<&Trajectory>,
-    ) -> Result<(), LogError> {
-        let s = attack_sign;
-        let ts = stamp(t_s);
-        let (ours, theirs) = if us == TeamColor::Yellow {
-            (
-                json!({ "r": 1.0, "g": 0.85, "b": 0.1, "a": 1.0 }),
-                json!({ "r": 0.15, "g": 0.35, "b": 1.0, "a": 1.0 }),
-            )
-        } else {
-            (
-                json!({ "r": 0.15, "g": 0.35, "b": 1.0, "a": 1.0 }),
-                json!({ "r": 1.0, "g": 0.85, "b": 0.1, "a": 1.0 }),
-            )
-        };
-        let entity =
-            |id: String, cubes: Vec<Value>, spheres: Vec<Value>, lines: Vec<Value>, texts: Vec<Value>| {
-                json!({ "timestamp": ts, "frame_id": "field", "id": id, "lifetime": { "sec": 0, "nsec": 0 },
-                    "frame_locked": false, "metadata": [], "arrows": [], "cubes": cubes, "spheres": spheres,
-                    "cylinders": [], "lines": lines, "triangles": [], "texts": texts, "models": [] })
-            };
-        let white = json!({ "r": 1.0, "g": 1.0, "b": 1.0, "a": 1.0 });
-        let pose = |x: f32, y: f32, z: f32, heading: f32| {
-            json!({ "position": { "x": x, "y": y, "z": z },
-                    "orientation": { "x": 0.0, "y": 0.0, "z": (heading / 2.0).sin(), "w": (heading / 2.0).cos() } })
-        };
-        let size = json!({ "x": 0.15, "y": 0.15, "z": 0.12 });
-        let mut entities: Vec<Value> = world
-            .ours
-            .iter()
-            .map(|r| {
-                let h = if s > 0.0 { r.heading } else { crate::geom::wrap(r.heading + core::f32::consts::PI) };
-                let (x, y) = (r.position.x * s, r.position.y * s);
-                let cube = json!({ "pose": pose(x, y, 0.06, h), "size": size, "color": ours });
-                // Its id and role above it.
-                let role = team.role(r.id).map(|r| json!(r));
-                let role = role.as_ref().and_then(Value::as_str).unwrap_or("");
-                let label = json!({ "pose": pose(x, y, 0.2, 0.0), "billboard": true, "font_size": 14.0,
-                                    "scale_invariant": true, "color": white, "text": format!("{} {role}", r.id) });
-                entity(format!("ours/{}", r.id), vec![cube], vec![], vec![], vec![label])
-            })
-            .collect();
-        entities.extend(world.theirs.iter().enumerate().map(|(i, p)| {
-            let cube = json!({ "pose": pose(p.x * s, p.y * s, 0.06, 0.0), "size": size, "color": theirs });
-            entity(format!("theirs/{i}"), vec![cube], vec![], vec![], vec![])
-        }));
-        if let Some(b) = world.ball {
-            let orange = json!({ "r": 1.0, "g": 0.45, "b": 0.0, "a": 1.0 });
-            let ball = json!({ "pose": pose(b.x * s, b.y * s, 0.021, 0.0),
-                               "size": { "x": 0.043, "y": 0.043, "z": 0.043 }, "color": orange });
-            let points: Vec<Value> = path
-                .map(|p| {
-                    p.samples()
-                        .iter()
-                        .map(|q| json!({ "x": q.position.x * s, "y": q.position.y * s, "z": 0.005 }))
-                        .collect()
-                })
-                .unwrap_or_default();
-            let line = json!({ "type": 0, "pose": pose(0.0, 0.0, 0.0, 0.0), "thickness": 0.005, "scale_invariant": false,
-                               "points": points, "color": orange, "colors": [], "indices": [] });
-            entities.push(entity("ball".into(), vec![], vec![ball], vec![line], vec![]));
-        }
-        self.write(Channel::Scene, t_s, &json!({ "deletions": [], "entities": entities }))
     }
 
     /// Logs an event (a goal, half time) as a `foxglove.Log` at level INFO.
@@ -487,24 +405,55 @@ impl MatchLog {
 
 /// The `/team` message: roles, the chosen action (with Table 1's row when the decision chose
 /// it), the passive attackers' places, in the field frame (`sign` turns the brain's frame back).
-fn team_message(team: &Team, sign: f32) -> Value {
-    let roles: Vec<Value> = team.roles().map(|(id, r)| json!({ "id": id, "role": r })).collect();
-    let places: Vec<Value> =
-        team.places().map(|(id, p)| json!({ "id": id, "x": p.x * sign, "y": p.y * sign })).collect();
-    let action = team.choice().map(|c| {
-        let mut a = match c {
-            Choice::Shoot { by } => json!({ "kind": "shoot", "by": by }),
-            Choice::Pass { from, to } => json!({ "kind": "pass", "from": from, "to": to }),
+/// `view` as a `foxglove.SceneUpdate` in the frame `field`: robots as cubes (ours with their id
+/// and role above them), the ball as a sphere and its predicted path as a line.
+fn scene(view: &FieldView) -> Value {
+    let ts = stamp(view.t_s);
+    let yellow = json!({ "r": 1.0, "g": 0.85, "b": 0.1, "a": 1.0 });
+    let blue = json!({ "r": 0.15, "g": 0.35, "b": 1.0, "a": 1.0 });
+    let (ours, theirs) = if view.us == "yellow" { (yellow, blue) } else { (blue, yellow) };
+    let entity =
+        |id: String, cubes: Vec<Value>, spheres: Vec<Value>, lines: Vec<Value>, texts: Vec<Value>| {
+            json!({ "timestamp": ts, "frame_id": "field", "id": id, "lifetime": { "sec": 0, "nsec": 0 },
+            "frame_locked": false, "metadata": [], "arrows": [], "cubes": cubes, "spheres": spheres,
+            "cylinders": [], "lines": lines, "triangles": [], "texts": texts, "models": [] })
         };
-        if let Some(k) = team.chosen() {
-            a["pr_pass"] = json!(k.pr_pass);
-            a["pr_shoot"] = json!(k.pr_shoot);
-            a["time_s"] = json!(k.time_s);
-            a["value"] = json!(k.value());
-        }
-        a
-    });
-    json!({ "roles": roles, "action": action, "places": places })
+    let white = json!({ "r": 1.0, "g": 1.0, "b": 1.0, "a": 1.0 });
+    let pose = |x: f32, y: f32, z: f32, heading: f32| {
+        json!({ "position": { "x": x, "y": y, "z": z },
+                "orientation": { "x": 0.0, "y": 0.0, "z": (heading / 2.0).sin(), "w": (heading / 2.0).cos() } })
+    };
+    let (side, height) = (view.robot.half_size_m * 2.0, view.robot.height_m);
+    let size = json!({ "x": side, "y": side, "z": height });
+    let mut entities: Vec<Value> = view
+        .ours
+        .iter()
+        .map(|r| {
+            let cube = json!({ "pose": pose(r.x, r.y, height / 2.0, r.heading), "size": size, "color": ours });
+            // Its id and role above it.
+            let role = r.role.map(|r| json!(r));
+            let role = role.as_ref().and_then(Value::as_str).unwrap_or("");
+            let label = json!({ "pose": pose(r.x, r.y, 0.2, 0.0), "billboard": true, "font_size": 14.0,
+                                "scale_invariant": true, "color": white, "text": format!("{} {role}", r.id) });
+            entity(format!("ours/{}", r.id), vec![cube], vec![], vec![], vec![label])
+        })
+        .collect();
+    entities.extend(view.theirs.iter().enumerate().map(|(i, p)| {
+        let cube = json!({ "pose": pose(p[0], p[1], height / 2.0, 0.0), "size": size, "color": theirs });
+        entity(format!("theirs/{i}"), vec![cube], vec![], vec![], vec![])
+    }));
+    if let Some([x, y]) = view.ball {
+        let orange = json!({ "r": 1.0, "g": 0.45, "b": 0.0, "a": 1.0 });
+        let d = 2.0 * proto::geom::BallModel::GOLF.radius_m;
+        let ball = json!({ "pose": pose(x, y, d / 2.0, 0.0),
+                           "size": { "x": d, "y": d, "z": d }, "color": orange });
+        let points: Vec<Value> =
+            view.path.iter().map(|q| json!({ "x": q[0], "y": q[1], "z": 0.005 })).collect();
+        let line = json!({ "type": 0, "pose": pose(0.0, 0.0, 0.0, 0.0), "thickness": 0.005, "scale_invariant": false,
+                           "points": points, "color": orange, "colors": [], "indices": [] });
+        entities.push(entity("ball".into(), vec![], vec![ball], vec![line], vec![]));
+    }
+    json!({ "deletions": [], "entities": entities })
 }
 
 /// One tick read back from a log: everything the brain took in, and the commands it sent.

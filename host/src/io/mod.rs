@@ -16,3 +16,5 @@ pub mod radio;
 pub mod serial;
 pub mod sink;
 pub mod source;
+pub mod view;
+pub mod viewer;

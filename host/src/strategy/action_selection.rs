@@ -81,8 +81,10 @@ impl Default for SelectionConfig {
     }
 }
 
-/// One of the n² actions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// One of the n² actions (as JSON: `{"kind": "shoot", "by": 1}`, `{"kind": "pass", "from":
+/// 1, "to": 2}`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
 pub enum Choice {
     /// Attacker `by` shoots at the goal.
     Shoot {
