@@ -297,7 +297,8 @@ enum Stage {
     Brain,
     /// Commands from the bus → the serial radio.
     Radio,
-    /// The live viewer (not built yet).
+    /// The brain's pictures from the bus → the live viewer (`--viewer ADDR`, default
+    /// 127.0.0.1:8099).
     Viewer,
 }
 
@@ -676,8 +677,18 @@ mod node {
                 );
                 // Ctrl-C and SIGTERM reach the bus, whose source then ends the loop.
                 let stop = std::sync::atomic::AtomicBool::new(false);
+                // Each tick's picture for a viewer node (its loss is told once: the match goes on).
+                let views = bus.view_publisher()?;
+                let mut told = false;
+                let show = |v: &host::io::view::FieldView| {
+                    if let Err(e) = views.send(v)
+                        && !std::mem::replace(&mut told, true)
+                    {
+                        tracing::warn!("node brain: a view not published: {e}");
+                    }
+                };
                 let stats =
-                    super::play_logged(&mut source, &mut sink, brain_config, &game, log, |_| (), &stop)?;
+                    super::play_logged(&mut source, &mut sink, brain_config, &game, log, show, &stop)?;
                 println!("ticks {}", stats.ticks);
             }
             Stage::Radio => {
@@ -696,7 +707,22 @@ mod node {
                 }
                 println!("ticks unsent {unsent}; {}", super::radio_summary(&radio));
             }
-            Stage::Viewer => anyhow::bail!("node viewer: the live viewer is not built yet"),
+            Stage::Viewer => {
+                let addr = a.viewer.viewer.unwrap_or(host::io::viewer::DEFAULT_ADDR.parse()?);
+                let viewer =
+                    host::io::viewer::Viewer::serve(addr, a.viewer.viewer_public, &setup.file.brain.field)?;
+                let bus = open("viewer")?;
+                let views = bus.view_subscriber()?;
+                println!("viewer: {}", viewer.url());
+                tracing::info!("node viewer: {prefix}/view onto {}", viewer.url());
+                // A browser wants no more than its screen's rate; the newest view each time.
+                while bus.wait(core::time::Duration::from_millis(5)) {
+                    if let Some(view) = views.latest()? {
+                        viewer.show_json(&view);
+                    }
+                }
+                println!("views shown {}", viewer.shown());
+            }
         }
         Ok(())
     }

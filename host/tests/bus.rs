@@ -86,8 +86,13 @@ fn stop(child: Child) -> std::process::Output {
     child.wait_with_output().expect("wait")
 }
 
-fn scratch() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cmunited-bus-{}", std::process::id()));
+/// Held by each test: opening the bus removes every dead node's resources, the other test's
+/// too, so the tests take turns (the restart test counts what its new brain cleaned).
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// A directory of the test `name`'s own.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cmunited-bus-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("scratch dir");
     dir
 }
@@ -99,7 +104,8 @@ fn brain(prefix: &str, log: &Path) -> Child {
 
 #[test]
 fn brain_and_radio_run_as_two_processes_and_a_restarted_brain_is_picked_up_again() {
-    let dir = scratch();
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = scratch("restart");
     let prefix = format!("cmunited-test-{}", std::process::id());
     let (master, slave) = TTYPort::pair().expect("a pseudo-terminal pair");
     let link = dir.join("radio");
@@ -133,7 +139,10 @@ fn brain_and_radio_run_as_two_processes_and_a_restarted_brain_is_picked_up_again
     // A new brain: the radio takes its commands, and what the dead one left is cleaned up.
     let second_log = dir.join("second.mcap");
     let second = brain(&prefix, &second_log);
-    assert!(robot.publish_until(&frames, &mut next, 30) >= 30, "the restarted brain is picked up");
+    if robot.publish_until(&frames, &mut next, 30) < 30 {
+        let out = stop(second);
+        panic!("the restarted brain is not picked up: {}", String::from_utf8_lossy(&out.stderr));
+    }
 
     // Latency: a frame published, its command frame on the pty.
     let mut latencies = Vec::new();
@@ -170,8 +179,65 @@ fn brain_and_radio_run_as_two_processes_and_a_restarted_brain_is_picked_up_again
 }
 
 #[test]
-fn the_viewer_stage_says_it_is_not_built() {
-    let out = Command::new(env!("CARGO_BIN_EXE_cmunited")).args(["node", "viewer"]).output().expect("run");
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not built yet"));
+fn a_viewer_node_shows_the_brain_nodes_pictures() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = scratch("viewer");
+    let prefix = format!("cmunited-view-{}", std::process::id());
+    let log = dir.join("viewed.mcap");
+    let brain = brain(&prefix, &log);
+    let mut viewer = node("viewer", &prefix, &["--viewer", "127.0.0.1:0"]);
+    let mut lines = std::io::BufRead::lines(std::io::BufReader::new(viewer.stdout.take().expect("stdout")));
+    let url = lines
+        .by_ref()
+        .map(|l| l.expect("a line"))
+        .find_map(|l| l.strip_prefix("viewer: http://").map(|a| a.trim_end_matches('/').to_string()))
+        .expect("node viewer prints its address");
+    let tcp = std::net::TcpStream::connect(&url).expect("connect to the viewer");
+    tcp.set_read_timeout(Some(Duration::from_secs(10))).expect("timeout");
+    let (mut ws, _) = tungstenite::client(format!("ws://{url}/ws"), tcp).expect("a WebSocket");
+    let text = |m: tungstenite::Message| -> serde_json::Value {
+        serde_json::from_str(m.to_text().expect("text")).expect("json")
+    };
+    let hello = text(ws.read().expect("hello"));
+    assert_eq!(hello["kind"], "hello");
+    // Frames until the brain node is up and its pictures reach the browser through the viewer
+    // node (a bus port stays on the thread that made it).
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let (stop_publishing, bus_prefix) = (done.clone(), prefix.clone());
+    let publisher = std::thread::spawn(move || {
+        let (bus, _) = Bus::open("test", &bus_prefix).expect("the bus");
+        let frames = bus.publisher::<DetectionFrame>().expect("a publisher of detections");
+        for n in 1..=2000 {
+            if stop_publishing.load(std::sync::atomic::Ordering::Relaxed) {
+                return;
+            }
+            frames.send(frame(n)).expect("publish");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    });
+    let mut views = 0;
+    let mut last = serde_json::Value::Null;
+    while views < 20 {
+        let m = text(ws.read().expect("a view within 10 s"));
+        assert_eq!(m["kind"], "view");
+        views += 1;
+        last = m["view"].clone();
+    }
+    // The brain's picture of the frames: our three robots where the frames put them, the ball.
+    let ours = last["ours"].as_array().expect("ours");
+    assert_eq!(ours.len(), 3, "{last}");
+    for (id, r) in ours.iter().enumerate() {
+        let y = -0.4 + 0.4 * id as f64;
+        let (rx, ry) = (r["x"].as_f64().expect("x"), r["y"].as_f64().expect("y"));
+        assert!((rx + 0.5).hypot(ry - y) < 0.03, "robot {id} at ({rx}, {ry}), seen at (-0.5, {y})");
+    }
+    let ball = &last["ball"];
+    assert!((ball[0].as_f64().expect("ball") - 0.3).abs() < 0.03, "{ball}");
+    done.store(true, std::sync::atomic::Ordering::Relaxed);
+    publisher.join().expect("publisher");
+    let out = stop(viewer);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = stop(brain);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -19,6 +19,7 @@ use super::{
     camera::SourceError,
     sink::{CommandSink, SinkError, SinkReport},
     source::DetectionSource,
+    view::FieldView,
 };
 
 /// The prefix of the services' names unless configured otherwise.
@@ -111,23 +112,44 @@ impl Bus {
         Ok(cleaned)
     }
 
-    fn service<T: Topic>(
+    /// The service `<prefix>/<topic>` as every stage opens it, and its name (iceoryx2 opens
+    /// fixed-size and slice payloads by different calls, so each caller makes the last).
+    fn service<P: Debug + IceoryxSend + ZeroCopySend + ?Sized + 'static>(
         &self,
-    ) -> Result<iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>, BusError>
+        topic: &str,
+    ) -> Result<(iceoryx2::service::builder::publish_subscribe::Builder<P, (), ipc::Service>, String), BusError>
     {
-        let name = format!("{}/{}", self.prefix, T::NAME);
+        let name = format!("{}/{topic}", self.prefix);
         let service_name =
             ServiceName::new(&name).map_err(|e| failed(format!("service name {name:?}"))(&e))?;
-        self.node
+        let builder = self
+            .node
             .service_builder(&service_name)
-            .publish_subscribe::<T>()
+            .publish_subscribe::<P>()
             .max_publishers(PUBLISHERS)
             .max_subscribers(SUBSCRIBERS)
             .subscriber_max_buffer_size(BUFFER)
             .history_size(0)
-            .enable_safe_overflow(true)
-            .open_or_create()
-            .map_err(|e| failed(format!("service {name:?}"))(&e))
+            .enable_safe_overflow(true);
+        Ok((builder, name))
+    }
+
+    fn fixed<T: Topic>(
+        &self,
+    ) -> Result<iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>, BusError>
+    {
+        let (builder, name) = self.service::<T>(T::NAME)?;
+        builder.open_or_create().map_err(|e| failed(format!("service {name:?}"))(&e))
+    }
+
+    fn views(
+        &self,
+    ) -> Result<
+        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, [u8], ()>,
+        BusError,
+    > {
+        let (builder, name) = self.service::<[u8]>(VIEW_TOPIC)?;
+        builder.open_or_create().map_err(|e| failed(format!("service {name:?}"))(&e))
     }
 
     /// A publisher of `T`.
@@ -135,7 +157,7 @@ impl Bus {
     /// # Errors
     /// The service could not be opened, or has no room for another publisher.
     pub fn publisher<T: Topic>(&self) -> Result<Publisher<T>, BusError> {
-        let port = self.service::<T>()?.publisher_builder().create().map_err(|e| failed(T::NAME)(&e))?;
+        let port = self.fixed::<T>()?.publisher_builder().create().map_err(|e| failed(T::NAME)(&e))?;
         Ok(Publisher { port })
     }
 
@@ -144,8 +166,31 @@ impl Bus {
     /// # Errors
     /// The service could not be opened, or has no room for another subscriber.
     pub fn subscriber<T: Topic>(&self) -> Result<Subscriber<T>, BusError> {
-        let port = self.service::<T>()?.subscriber_builder().create().map_err(|e| failed(T::NAME)(&e))?;
+        let port = self.fixed::<T>()?.subscriber_builder().create().map_err(|e| failed(T::NAME)(&e))?;
         Ok(Subscriber { port })
+    }
+
+    /// A publisher of the brain's pictures ([`FieldView`]s, for the viewer).
+    ///
+    /// # Errors
+    /// The service could not be opened, or has no room for another publisher.
+    pub fn view_publisher(&self) -> Result<ViewPublisher, BusError> {
+        let port = self
+            .views()?
+            .publisher_builder()
+            .initial_max_slice_len(MAX_VIEW_BYTES)
+            .create()
+            .map_err(|e| failed(VIEW_TOPIC)(&e))?;
+        Ok(ViewPublisher { port })
+    }
+
+    /// A subscriber to the brain's pictures.
+    ///
+    /// # Errors
+    /// The service could not be opened, or has no room for another subscriber.
+    pub fn view_subscriber(&self) -> Result<ViewSubscriber, BusError> {
+        let port = self.views()?.subscriber_builder().create().map_err(|e| failed(VIEW_TOPIC)(&e))?;
+        Ok(ViewSubscriber { port })
     }
 
     /// Waits `d` (for messages to come); false once the process was asked to stop (Ctrl-C,
@@ -203,6 +248,61 @@ impl<T: Topic> Subscriber<T> {
                 return Ok(None);
             }
         }
+    }
+}
+
+/// The service of the brain's pictures after the prefix: each tick's [`FieldView`] as JSON text
+/// (the one message that is not plain data: it is for eyes, not for the loop).
+pub const VIEW_TOPIC: &str = "view";
+
+/// The longest view the bus carries, bytes (5 v 5 with the ball's path is about 3 kB).
+pub const MAX_VIEW_BYTES: usize = 64 * 1024;
+
+/// Sends the brain's pictures.
+#[derive(Debug)]
+pub struct ViewPublisher {
+    port: iceoryx2::port::publisher::Publisher<ipc::Service, [u8], ()>,
+}
+
+impl ViewPublisher {
+    /// Publishes `view`.
+    ///
+    /// # Errors
+    /// It is longer than [`MAX_VIEW_BYTES`], or shared memory refused it.
+    pub fn send(&self, view: &FieldView) -> Result<(), BusError> {
+        let text = serde_json::to_vec(view).map_err(|e| failed(VIEW_TOPIC)(&e))?;
+        if text.len() > MAX_VIEW_BYTES {
+            return Err(BusError {
+                what: VIEW_TOPIC.into(),
+                reason: format!("a view of {} bytes, more than {MAX_VIEW_BYTES}", text.len()),
+            });
+        }
+        let mut sample = self.port.loan_slice(text.len()).map_err(|e| failed(VIEW_TOPIC)(&e))?;
+        sample.payload_mut().copy_from_slice(&text);
+        sample.send().map(|_| ()).map_err(|e| failed(VIEW_TOPIC)(&e))
+    }
+}
+
+/// Takes the brain's pictures off the bus.
+#[derive(Debug)]
+pub struct ViewSubscriber {
+    port: iceoryx2::port::subscriber::Subscriber<ipc::Service, [u8], ()>,
+}
+
+impl ViewSubscriber {
+    /// The newest view that has come since the last call (older ones are dropped: a viewer
+    /// draws only the latest), as JSON text; `None` when none has come.
+    ///
+    /// # Errors
+    /// Shared memory failed, or a message is not UTF-8 JSON.
+    pub fn latest(&self) -> Result<Option<String>, BusError> {
+        let mut latest = None;
+        while let Some(sample) = self.port.receive().map_err(|e| failed(VIEW_TOPIC)(&e))? {
+            latest = Some(sample.payload().to_vec());
+        }
+        let Some(bytes) = latest else { return Ok(None) };
+        serde_json::from_slice::<serde::de::IgnoredAny>(&bytes).map_err(|e| failed(VIEW_TOPIC)(&e))?;
+        String::from_utf8(bytes).map(Some).map_err(|e| failed(VIEW_TOPIC)(&e))
     }
 }
 

@@ -120,9 +120,15 @@ impl Viewer {
 
     /// Shows `view` to every browser connected (the newest view replaces one not yet sent).
     pub fn show(&self, view: &FieldView) {
+        self.show_json(&json!(view).to_string());
+    }
+
+    /// Shows a view given as JSON text (a [`FieldView`] that came over the process bus, checked
+    /// there).
+    pub fn show_json(&self, view: &str) {
         let mut latest = self.shared.latest.lock().unwrap_or_else(PoisonError::into_inner);
         let seq = latest.shown;
-        let text = json!({ "kind": "view", "seq": seq, "view": view }).to_string();
+        let text = format!(r#"{{"kind":"view","seq":{seq},"view":{view}}}"#);
         latest.view = Some((seq, text.into()));
         latest.shown += 1;
         drop(latest);
