@@ -10,6 +10,7 @@
 //! runs the same core inside every simulated robot.
 #![no_std]
 
+pub mod battery;
 pub mod drive;
 pub mod failsafe;
 pub mod hw;

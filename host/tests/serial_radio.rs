@@ -91,6 +91,7 @@ fn frames_arrive_byte_exact_and_an_unplug_loses_no_tick() {
         retry_first_s: 0.01,
         retry_max_s: 0.04,
         telemetry_every: 4,
+        low_battery_mv: 6800,
     };
     let mut radio = SerialRadio::open(config).expect("open the radio");
     // What the radio should write, tick by tick: the same packer, the same sequence numbers
@@ -168,6 +169,22 @@ fn frames_arrive_byte_exact_and_an_unplug_loses_no_tick() {
     assert_eq!(&report.telemetry[..], &[t]);
     assert!(radio.send(&tick(61)).expect("up").telemetry.is_empty());
     assert_eq!((radio.stats().telemetry_frames, radio.stats().telemetry_rejected), (1, 1));
+    assert!(radio.low_battery().is_empty(), "7,400 mV is not low");
+
+    // A battery that reads low is warned of (once), and forgotten when a fresh pack reads well
+    // above the threshold again; 0 mV is "not measured", never low.
+    let mut low_of = |mv: u16, robot_id: u8| {
+        let t = proto::Telemetry { battery_mv: mv, robot_id, ..t };
+        master.write_all(t.to_wire(&mut wire)).expect("the robot answers");
+        master.flush().expect("flush");
+        std::thread::sleep(Duration::from_millis(20));
+        radio.send(&tick(62)).expect("up");
+        radio.low_battery().to_vec()
+    };
+    assert_eq!(low_of(6700, 1), [1]);
+    assert_eq!(low_of(0, 2), [1], "not measured");
+    assert_eq!(low_of(6900, 1), [1], "not yet back above the threshold by the margin");
+    assert_eq!(low_of(8100, 1), [0u8; 0], "a fresh pack");
     let _ = std::fs::remove_file(&link);
 }
 

@@ -37,7 +37,14 @@ pub struct SerialConfig {
     /// Every this many frames one robot, in turn, is asked for telemetry (0: never): at 60
     /// frames a second, 6 asks ten a second, each of five robots twice.
     pub telemetry_every: u16,
+    /// A robot whose battery reads below this is warned of, mV (0: never); once, until it
+    /// reads [`LOW_BATTERY_HYSTERESIS_MV`] above it again (a pack swapped). The default,
+    /// 6,800 mV, is a 2S lithium pack at 3.4 V a cell.
+    pub low_battery_mv: u16,
 }
+
+/// How far above `low_battery_mv` a robot's battery must read again before another warning, mV.
+pub const LOW_BATTERY_HYSTERESIS_MV: u16 = 200;
 
 impl Default for SerialConfig {
     fn default() -> Self {
@@ -48,6 +55,7 @@ impl Default for SerialConfig {
             retry_first_s: 0.05,
             retry_max_s: 2.0,
             telemetry_every: 6,
+            low_battery_mv: 6800,
         }
     }
 }
@@ -98,8 +106,32 @@ pub struct SerialRadio {
     telemetry: heapless::Vec<Telemetry, { proto::MAX_ROBOTS }>,
     /// Telemetry heard since the last tick's frame went out (the latest of each robot).
     heard: heapless::Vec<Telemetry, { proto::MAX_ROBOTS }>,
+    /// The robots warned of a low battery.
+    low_battery: heapless::Vec<u8, { proto::MAX_ROBOTS }>,
     stats: SerialStats,
     last_error: Option<String>,
+}
+
+/// Warns once of a robot whose battery `t` reads below `low_mv` (0 mV: not measured; `low_mv`
+/// 0: never), and forgets it once it reads [`LOW_BATTERY_HYSTERESIS_MV`] above again.
+fn watch_battery(low: &mut heapless::Vec<u8, { proto::MAX_ROBOTS }>, low_mv: u16, t: &Telemetry) {
+    let mv = t.battery_mv;
+    if low_mv == 0 || mv == 0 {
+        return;
+    }
+    let warned = low.iter().position(|&id| id == t.robot_id);
+    match warned {
+        None if mv < low_mv => {
+            tracing::warn!("robot {}: battery low, {mv} mV (below {low_mv} mV)", t.robot_id);
+            // (More robots than a team has are not warned of twice: the list is full.)
+            let _ = low.push(t.robot_id);
+        }
+        Some(i) if mv >= low_mv.saturating_add(LOW_BATTERY_HYSTERESIS_MV) => {
+            tracing::info!("robot {}: battery back to {mv} mV", t.robot_id);
+            low.remove(i);
+        }
+        _ => {}
+    }
 }
 
 fn open_port(config: &SerialConfig) -> Result<TTYPort, SerialError> {
@@ -133,6 +165,7 @@ impl SerialRadio {
             decoder: FrameDecoder::new(),
             telemetry: heapless::Vec::new(),
             heard: heapless::Vec::new(),
+            low_battery: heapless::Vec::new(),
             stats: SerialStats::default(),
             last_error: None,
             config,
@@ -152,6 +185,12 @@ impl SerialRadio {
     /// The latest telemetry of each robot heard from.
     pub fn telemetry(&self) -> &[Telemetry] {
         &self.telemetry
+    }
+
+    /// The robots whose battery read low (below `low_battery_mv`, and not back above it by
+    /// [`LOW_BATTERY_HYSTERESIS_MV`] since), in the order they were warned of.
+    pub fn low_battery(&self) -> &[u8] {
+        &self.low_battery
     }
 
     /// Reads whatever telemetry has arrived (never waits) and decodes it.
@@ -178,13 +217,14 @@ impl SerialRadio {
                     return;
                 }
             };
-            let (team, stats) = (self.team_link_id, &mut self.stats);
-            let (telemetry, heard) = (&mut self.telemetry, &mut self.heard);
+            let (team, stats, low_mv) = (self.team_link_id, &mut self.stats, self.config.low_battery_mv);
+            let (telemetry, heard, low) = (&mut self.telemetry, &mut self.heard, &mut self.low_battery);
             self.decoder.feed(&buf[..n], |framed| match Telemetry::from_framed(framed, team) {
                 Ok(t) => {
                     stats.telemetry_frames += 1;
                     keep_latest(telemetry, t);
                     keep_latest(heard, t);
+                    watch_battery(low, low_mv, &t);
                 }
                 Err(_) => stats.telemetry_rejected += 1,
             });

@@ -14,6 +14,7 @@
 //! | right bridge BIN1 / BIN2 | PB10 / PB12 | GPIO |
 //! | bridge standby (STBY) | PB13 | GPIO, high once the outputs are braked |
 //! | kicker gate | PB14 | GPIO, high while the solenoid fires |
+//! | battery (divider tap) | PA1 | ADC1 IN1, 100 kΩ over 33 kΩ ([`Divider::BLACKPILL`]) |
 //!
 //! The robot id and team are build-time constants below; TIM5 (32-bit, 1 MHz) is the clock.
 //!
@@ -28,11 +29,16 @@ use cortex_m_rt::entry;
 use embedded_hal_nb::serial::{Read, Write};
 use firmware::{
     Instant, Monotonic, RobotConfig, RobotCore, Ticker,
+    battery::{BatteryAdc, BatteryMonitor, Divider},
     hw::{Motor, Robot},
     time::CONTROL_PERIOD,
 };
 use stm32f4xx_hal::{
-    gpio::{Output, PB0, PB1, PB10, PB12, PB14},
+    adc::{
+        Adc,
+        config::{AdcConfig, Clock, SampleTime},
+    },
+    gpio::{Analog, Output, PA1, PB0, PB1, PB10, PB12, PB14},
     pac,
     prelude::*,
     rcc::Config,
@@ -47,8 +53,23 @@ type RightMotor = Motor<PwmChannel<pac::TIM3, 1>, PB10<Output>, PB12<Output>>;
 const ROBOT_ID: u8 = 0;
 /// This team's link id.
 const TEAM: u8 = 0;
-/// No battery divider is read yet: telemetry reports 0 mV, meaning "not measured".
-const BATTERY_MV: u16 = 0;
+/// The battery's divider tap on PA1, read by ADC1 against its reference as calibrated at start
+/// (the chip's internal reference voltage and its factory calibration: a VDDA off 3.3 V does
+/// not skew the reading). The longest sampling time, 480 ADC cycles (20 µs at the 24 MHz ADC
+/// clock), lets the 100 nF across the divider's 25 kΩ source charge the sampling capacitor.
+struct BatteryTap {
+    adc: Adc<pac::ADC1>,
+    pin: PA1<Analog>,
+}
+
+impl BatteryAdc for BatteryTap {
+    type Error = core::convert::Infallible;
+
+    fn read_tap_mv(&mut self) -> Result<u16, Self::Error> {
+        let raw = self.adc.convert(&self.pin, SampleTime::Cycles_480);
+        Ok(self.adc.sample_to_millivolts(raw))
+    }
+}
 
 /// Time without a control tick after which the independent watchdog resets the chip: 48 ms,
 /// far above the 1 ms control period (and the ~2 ms a telemetry reply takes to send), far
@@ -94,6 +115,10 @@ fn main() -> ! {
     let right = Motor::new(pwm_right, gpiob.pb10.into_push_pull_output(), gpiob.pb12.into_push_pull_output());
     let kicker = gpiob.pb14.into_push_pull_output();
     let mut standby = gpiob.pb13.into_push_pull_output();
+    // PCLK2 is 96 MHz: a quarter is 24 MHz, within the ADC's 36 MHz.
+    let adc = Adc::new(dp.ADC1, true, AdcConfig::default().clock(Clock::Pclk2_div_4), &mut rcc);
+    let mut battery_tap = BatteryTap { adc, pin: gpioa.pa1.into_analog() };
+    let mut battery = BatteryMonitor::new(Divider::BLACKPILL);
 
     // In a static, so that the image's static RAM counts the whole robot state.
     let Some(robot) = cortex_m::singleton!(: Robot<LeftMotor, RightMotor, PB14<Output>> =
@@ -129,9 +154,11 @@ fn main() -> ! {
             // A failed write is counted by `poll` and goes out in telemetry (`hw_errors`); what
             // did not reach the hardware is written again at the next tick.
             let _ = robot.poll(&clock);
+            // Every tenth tick, one 20 µs conversion.
+            let Ok(()) = battery.poll(&mut battery_tap, now);
             watchdog.feed();
         }
-        if let Some(t) = robot.core.take_telemetry(BATTERY_MV, now) {
+        if let Some(t) = robot.core.take_telemetry(battery.millivolts(), now) {
             for &b in t.to_wire(&mut wire) {
                 let _ = nb::block!(tx.write(b));
             }
