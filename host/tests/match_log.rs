@@ -64,6 +64,8 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
     assert_eq!(names.get(topics::COMMANDS).map(String::as_str), Some("cmunited.CommandSet"));
     assert_eq!(names.get(topics::GAME).map(String::as_str), Some("cmunited.GameState"));
     assert_eq!(names.get(topics::TEAM).map(String::as_str), Some("cmunited.Team"));
+    assert_eq!(names.get(topics::FILTER).map(String::as_str), Some("cmunited.Filter"));
+    let mut filtered = 0;
     let mut count: BTreeMap<String, usize> = BTreeMap::new();
     let (mut balls, mut actions) = (0, 0);
     for m in mcap::MessageStream::new(&bytes).expect("messages") {
@@ -90,8 +92,25 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
                 assert!(value.is_finite() && value >= 0.0, "{v}");
             }
         }
+        if m.channel.topic == topics::FILTER
+            && let Some(f) = v["ball_filter"].as_object()
+        {
+            // The filter's estimate is near the ball believed now (the latency forward, some cm)
+            // and its spread is a few mm to cm.
+            let (fx, fy) = (f["x"].as_f64().expect("x"), f["y"].as_f64().expect("y"));
+            let sigma = f["sigma_m"].as_f64().expect("sigma");
+            assert!(sigma > 0.0 && sigma < 0.5, "{v}");
+            if let Some(b) = v["ball"].as_array() {
+                let (bx, by) = (b[0].as_f64().expect("x"), b[1].as_f64().expect("y"));
+                assert!((fx - bx).hypot(fy - by) < 0.25, "{v}");
+                filtered += 1;
+            }
+            assert_eq!(v["ours"].as_array().expect("ours").len(), 5, "{v}");
+        }
         *count.entry(m.channel.topic.clone()).or_default() += 1;
     }
+    assert!(filtered > frames * 9 / 10, "the filter's state in {filtered} of {frames} ticks");
+    assert_eq!(count.get(topics::FILTER), Some(&frames));
     // 6 s of play at 60 Hz.
     assert!(frames > 300, "{frames} frames");
     assert_eq!(count.get(topics::SCENE), Some(&frames), "{count:?}");
@@ -105,7 +124,7 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
     assert_eq!(count.get(topics::GAME), Some(&games));
     assert!(balls > frames * 9 / 10, "the ball in {balls} of {frames} scenes");
     let stats = summary.stats.expect("statistics");
-    assert_eq!(stats.message_count, 4 * frames as u64 + games as u64 + 1);
+    assert_eq!(stats.message_count, 5 * frames as u64 + games as u64 + 1);
 
     // Never written over: the same path again is refused, the log unchanged.
     match MatchLog::create(&path, &BrainConfig::default()) {

@@ -73,6 +73,10 @@ pub mod topics {
     pub const EVENTS: &str = "/events";
     /// The game state (JSON, schema `cmunited.GameState`), logged when it changes.
     pub const GAME: &str = "/game";
+    /// The filter's state (JSON, schema `cmunited.Filter`): the ball filter's estimate at its own
+    /// time with its spread and outlier count, the ball and our robots with their velocities at
+    /// the tick's time.
+    pub const FILTER: &str = "/filter";
     /// The team's plan (JSON, schema `cmunited.Team`): each robot's role, the chosen action
     /// with Table 1's chances, time and value, the passive attackers' places (field frame).
     pub const TEAM: &str = "/team";
@@ -214,13 +218,14 @@ enum Channel {
     Game,
     Team,
     Telemetry,
+    Filter,
 }
 
 /// An open match log.
 pub struct MatchLog {
     path: PathBuf,
     writer: Option<mcap::Writer<BufWriter<File>>>,
-    channels: [u16; 7],
+    channels: [u16; 8],
     sequence: u32,
     last_game: Option<GameState>,
 }
@@ -306,6 +311,7 @@ impl MatchLog {
                     "hw_errors",
                 ],
             )?,
+            channel(topics::FILTER, "cmunited.Filter", &["ball_filter", "ball", "ball_velocity", "ours"])?,
         ];
         let config = brain.to_toml().map_err(|e| io(&e))?;
         let metadata = BTreeMap::from([
@@ -358,6 +364,13 @@ impl MatchLog {
         self.write(Channel::Scene, t, &scene(view))?;
         self.write(Channel::Team, t, &json!({ "roles": view.ours.iter().filter_map(|r| r.role.map(|role| json!({ "id": r.id, "role": role }))).collect::<Vec<_>>(),
                                               "action": view.action, "places": view.places }))?;
+        self.write(
+            Channel::Filter,
+            t,
+            &json!({ "ball_filter": view.ball_filter, "ball": view.ball, "ball_velocity": view.ball_velocity,
+                     "ours": view.ours.iter().map(|r| json!({ "id": r.id, "x": r.x, "y": r.y, "heading": r.heading,
+                         "vx": r.vx, "vy": r.vy, "turn_rate": r.turn_rate })).collect::<Vec<_>>() }),
+        )?;
         self.write(Channel::Commands, t, &CommandsMsg::from(commands))
     }
 

@@ -35,8 +35,38 @@ pub struct RobotView {
     pub y: f32,
     /// Heading, rad in (-π, π], counter-clockwise from +x.
     pub heading: f32,
+    /// Velocity, m/s.
+    pub vx: f32,
+    /// Velocity, m/s.
+    pub vy: f32,
+    /// Turn rate, rad/s, counter-clockwise.
+    pub turn_rate: f32,
     /// Its role, when the strategy plans for it.
     pub role: Option<Role>,
+}
+
+/// The ball filter's state (section 2's Kalman filter), at its own time: the last frame's
+/// capture, before the latency forward.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BallFilterView {
+    /// Its time, s (the frames' clock).
+    pub t_s: f64,
+    /// Position, m.
+    pub x: f32,
+    /// Position, m.
+    pub y: f32,
+    /// Velocity, m/s.
+    pub vx: f32,
+    /// Velocity, m/s.
+    pub vy: f32,
+    /// Spin about the vertical, counter-clockwise, rad/s.
+    pub spin: f32,
+    /// The position's standard deviation along its larger axis, m.
+    pub sigma_m: f32,
+    /// Whether the ball counts as seen now (not coasting past its limit).
+    pub seen: bool,
+    /// Detections rejected as outliers so far.
+    pub rejected: u64,
 }
 
 /// Where SPAR (section 3.3) places a passive attacker.
@@ -112,8 +142,12 @@ pub struct FieldView {
     pub ours: Vec<RobotView>,
     /// The opponents' positions, m.
     pub theirs: Vec<[f32; 2]>,
-    /// The ball, m, when the brain believes it seen.
+    /// The ball, m, when the brain believes it seen (at the tick's time).
     pub ball: Option<[f32; 2]>,
+    /// Its velocity, m/s (zero when unseen).
+    pub ball_velocity: [f32; 2],
+    /// The ball filter's own state, once it has one.
+    pub ball_filter: Option<BallFilterView>,
     /// The ball's predicted path, [`PATH_HORIZON_S`] ahead every [`PATH_STEP_S`], m (empty
     /// when the ball is not seen).
     pub path: Vec<[f32; 2]>,
@@ -139,6 +173,9 @@ impl FieldView {
                 x: r.position.x * s,
                 y: r.position.y * s,
                 heading: if s > 0.0 { r.heading } else { wrap(r.heading + core::f32::consts::PI) },
+                vx: r.velocity.x * s,
+                vy: r.velocity.y * s,
+                turn_rate: r.turn_rate,
                 role: team.role(r.id),
             })
             .collect();
@@ -154,6 +191,22 @@ impl FieldView {
             ours,
             theirs: world.theirs.iter().map(|p| [p.x * s, p.y * s]).collect(),
             ball: world.ball.map(|b| [b.x * s, b.y * s]),
+            ball_velocity: [world.ball_velocity.x * s, world.ball_velocity.y * s],
+            ball_filter: world.ball_filter().and_then(|f| {
+                // (The filter works in the field frame, on the detections as they come.)
+                let e = f.estimate()?;
+                Some(BallFilterView {
+                    t_s: e.t,
+                    x: e.position.x,
+                    y: e.position.y,
+                    vx: e.velocity.x,
+                    vy: e.velocity.y,
+                    spin: e.spin,
+                    sigma_m: f.position_sigma(),
+                    seen: f.is_seen(world.now_s),
+                    rejected: f.rejected(),
+                })
+            }),
             path,
             places: team.places().map(|(id, p)| PlaceView { id, x: p.x * s, y: p.y * s }).collect(),
             action: action_of(team),

@@ -353,6 +353,8 @@ mod tests {
             ours: vec![],
             theirs: vec![[0.25, -0.5]],
             ball: Some([0.1, 0.2]),
+            ball_velocity: [0.0, 0.0],
+            ball_filter: None,
             path: vec![],
             places: vec![],
             action: None,
