@@ -189,6 +189,24 @@ fn frames_arrive_byte_exact_and_an_unplug_loses_no_tick() {
 }
 
 #[test]
+fn a_busy_port_is_a_clear_error_at_the_start() {
+    let _turn = turn();
+    let link = scratch("busy");
+    let _master = plug(&link);
+    let config = SerialConfig { port: link.display().to_string(), ..SerialConfig::default() };
+    let _first = SerialRadio::open(config.clone()).expect("the first opens it");
+    // The port is held (opened exclusively): a second radio, another `match` say, is refused.
+    match SerialRadio::open(config) {
+        Err(e @ SerialError::Open { .. }) => {
+            let text = e.to_string();
+            assert!(text.contains(&link.display().to_string()) && text.to_lowercase().contains("busy"), "{text}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let _ = std::fs::remove_file(&link);
+}
+
+#[test]
 fn a_missing_port_is_a_clear_error_at_the_start() {
     let _turn = turn();
     let link = scratch("missing");
