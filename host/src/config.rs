@@ -40,6 +40,10 @@ pub struct MatchConfig {
     pub colors: Option<PathBuf>,
     /// Where new match logs go (`<dir>/match-<unix ms>.mcap`).
     pub log_dir: PathBuf,
+    /// Serve the live viewer on this address (`"127.0.0.1:8099"`; none: only with `--viewer`).
+    /// An address off the loopback still needs `--viewer-public`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub viewer: Option<std::net::SocketAddr>,
 }
 
 impl Default for MatchConfig {
@@ -50,6 +54,7 @@ impl Default for MatchConfig {
             calibration: None,
             colors: None,
             log_dir: "logs".into(),
+            viewer: None,
         }
     }
 }
@@ -156,6 +161,7 @@ mod tests {
     fn one_file_sets_the_brain_the_match_and_the_radio() {
         let c = HostConfig::from_toml(
             "team = \"blue\"\n[strategy.spar]\nw_ball = 2.5\n[match]\nside = \"right\"\ncamera = \"/dev/video2\"\n\
+             viewer = \"127.0.0.1:9000\"\n\
              [radio]\nport = \"/dev/ttyACM0\"\nbaud = 57600\nlink = 3\n",
         )
         .expect("a configuration");
@@ -163,6 +169,7 @@ mod tests {
         assert!((c.brain.strategy.spar.w_ball - 2.5).abs() < 1e-6);
         assert_eq!(c.field_match.side, Some(GoalSide::Right));
         assert_eq!(c.field_match.camera, PathBuf::from("/dev/video2"));
+        assert_eq!(c.field_match.viewer, Some(std::net::SocketAddr::from(([127, 0, 0, 1], 9000))));
         assert_eq!((c.radio.port.as_str(), c.radio.baud, c.radio.link), ("/dev/ttyACM0", 57600, 3));
         assert!(c.team_given);
         // A brain-only file, as `--config` has always read, is one too.
@@ -178,6 +185,7 @@ mod tests {
             ("[radio]\nbuad = 9600\n", "buad"),
             ("[match]\nside = \"middle\"\n", "middle"),
             ("[match]\nsied = \"left\"\n", "sied"),
+            ("[match]\nviewer = \"localhost\"\n", "match"),
             ("[strategy.spar]\nw_bal = 1.0\n", "w_bal"),
             ("[strategy.spar]\nw_ball = \"heavy\"\n", "w_ball"),
             ("[motion]\nmax_speed_m_s = nan\n", "motion.max_speed_m_s"),

@@ -210,9 +210,14 @@ struct ViewerArgs {
 }
 
 impl ViewerArgs {
-    /// The viewer asked for, serving (its address printed), for a match on `field`.
-    fn serve(&self, field: &proto::geom::FieldGeometry) -> Result<Option<host::io::viewer::Viewer>> {
-        let Some(addr) = self.viewer else { return Ok(None) };
+    /// The viewer asked for (`--viewer`, else `configured`), serving (its address printed), for
+    /// a match on `field`.
+    fn serve(
+        &self,
+        configured: Option<std::net::SocketAddr>,
+        field: &proto::geom::FieldGeometry,
+    ) -> Result<Option<host::io::viewer::Viewer>> {
+        let Some(addr) = self.viewer.or(configured) else { return Ok(None) };
         let v = host::io::viewer::Viewer::serve(addr, self.viewer_public, field)?;
         println!("viewer: {}", v.url());
         Ok(Some(v))
@@ -596,7 +601,7 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         side,
         log_path.display()
     );
-    let viewer = a.viewer.serve(&brain_config.field)?;
+    let viewer = a.viewer.serve(setup.file.field_match.viewer, &brain_config.field)?;
     let show = |v: &host::io::view::FieldView| viewer.as_ref().inspect(|w| w.show(v)).map_or((), |_| ());
     let stats = play_logged(&mut source, &mut radio, brain_config, &game, log, show, &stop)?;
     println!(
@@ -708,7 +713,10 @@ mod node {
                 println!("ticks unsent {unsent}; {}", super::radio_summary(&radio));
             }
             Stage::Viewer => {
-                let addr = a.viewer.viewer.unwrap_or(host::io::viewer::DEFAULT_ADDR.parse()?);
+                let addr = match a.viewer.viewer.or(setup.file.field_match.viewer) {
+                    Some(addr) => addr,
+                    None => host::io::viewer::DEFAULT_ADDR.parse()?,
+                };
                 let viewer =
                     host::io::viewer::Viewer::serve(addr, a.viewer.viewer_public, &setup.file.brain.field)?;
                 let bus = open("viewer")?;
@@ -852,7 +860,7 @@ mod play {
         if pixels {
             lp = lp.with_pixel_vision(sim::render::RenderConfig::default());
         }
-        let viewer = viewer.serve(&lp.brain.config().field)?;
+        let viewer = viewer.serve(None, &lp.brain.config().field)?;
         let mut log = host::io::log::MatchLog::create(
             &super::new_log_path(Path::new("logs"), &format!("match-seed{seed}"))?,
             lp.brain.config(),

@@ -199,7 +199,10 @@ fn a_busy_port_is_a_clear_error_at_the_start() {
     match SerialRadio::open(config) {
         Err(e @ SerialError::Open { .. }) => {
             let text = e.to_string();
-            assert!(text.contains(&link.display().to_string()) && text.to_lowercase().contains("busy"), "{text}");
+            assert!(
+                text.contains(&link.display().to_string()) && text.to_lowercase().contains("busy"),
+                "{text}"
+            );
         }
         other => panic!("{other:?}"),
     }
