@@ -141,5 +141,15 @@ fn main() {
             pct(own, shots.len())
         );
         by_place(&shots, |s| s.place, |s| s.goal_s.is_some());
+        if std::env::var("SHOW_FAILS").is_ok() {
+            for (k, s) in shots.iter().enumerate().filter(|(_, s)| s.goal_s.is_none()) {
+                println!(
+                    "    seed {}: {:?}{}",
+                    o + 30_000 + k as u64,
+                    s.place,
+                    if s.own_goal { ", own goal" } else { "" }
+                );
+            }
+        }
     }
 }

@@ -56,6 +56,15 @@ pub struct MotionConfig {
     pub direct_within_m: f32,
     /// A position is reached within this distance, m.
     pub arrive_distance_m: f32,
+    /// Within this of a pose it is to stop at, and no more than `arrive_distance_m` to the side
+    /// of the pose's heading, the robot turns on the spot to the heading and then moves only
+    /// along it, m: a differential drive cannot step sideways, and driving round to mend a
+    /// sideways centimetre (beside a wall, its lagging motors carrying it past) left robots
+    /// hunting round the pose.
+    pub final_radius_m: f32,
+    /// There, the speed along the heading per metre still to go, 1/s (slow, so that the
+    /// motors' lag does not carry it past).
+    pub final_gain_per_s: f32,
     /// A heading is reached within this angle, rad.
     pub arrive_heading_rad: f32,
     /// Turn-on-the-spot gain, 1/s.
@@ -95,6 +104,8 @@ impl Default for MotionConfig {
             wall_gap_m: 0.01,
             direct_within_m: 0.04,
             arrive_distance_m: 0.012,
+            final_radius_m: 0.04,
+            final_gain_per_s: 4.0,
             arrive_heading_rad: 5f32.to_radians(),
             turn_gain: 5.0,
             turn_latency_s: 0.12,
@@ -250,6 +261,35 @@ fn drive_forward(
     let d = to.length();
     let t_hat = time_to(cfg, pose, goal.target, goal.heading, Facing::Forward);
     let still = WheelSpeeds { left: 0.0, right: 0.0 };
+    // The final stage: near the pose and no more than an arrival's distance to its side (which
+    // neither a turn on the spot nor a move along the heading changes, so the robot stays in
+    // it); farther to the side, the approach below drives to the point first.
+    let final_stage = goal.heading.filter(|&h| {
+        let side = to.perp_dot(Vec2::new(h.cos(), h.sin())).abs();
+        goal.arrive_in_s.is_none()
+            && goal.facing == Facing::Either
+            && d <= cfg.final_radius_m
+            && side <= cfg.arrive_distance_m
+    });
+    if let Some(h) = final_stage {
+        let e = wrap(h - pose.heading);
+        if e.abs() > cfg.arrive_heading_rad {
+            return Drive { wheels: turn_on_spot(cfg, robot.half_track_m, e), t_hat, arrived: false };
+        }
+        if d <= cfg.arrive_distance_m {
+            return Drive { wheels: still, t_hat, arrived: true };
+        }
+        // Aligned: only the part of the way along the heading is driven (what is left to the
+        // side stays).
+        let along = to.dot(Vec2::new(h.cos(), h.sin()));
+        if along.abs() <= 0.5 * cfg.arrive_distance_m {
+            return Drive { wheels: still, t_hat, arrived: false };
+        }
+        let v = (cfg.final_gain_per_s * along.abs()).clamp(FINAL_MIN_SPEED_M_S, cfg.max_speed_m_s);
+        let v = v.copysign(along);
+        let turn = cfg.turn_gain * e * robot.half_track_m;
+        return Drive { wheels: WheelSpeeds { left: v - turn, right: v + turn }, t_hat, arrived: false };
+    }
     if d <= cfg.arrive_distance_m {
         let Some(h) = goal.heading else { return Drive { wheels: still, t_hat, arrived: true } };
         let e = wrap(h - pose.heading);
@@ -317,6 +357,10 @@ fn cap_turn(cfg: &MotionConfig, half_track_m: f32, wheels: WheelSpeeds, error: f
     WheelSpeeds { left: forward - turn, right: forward + turn }
 }
 
+/// The slowest a robot is driven along its heading in the final radius, m/s (slower, stiction
+/// holds the wheels; as [`turn_on_spot`]'s least wheel speed).
+const FINAL_MIN_SPEED_M_S: f32 = 0.03;
+
 /// Turning on the spot towards a heading `error` rad away: wheels opposite, at the turn rate
 /// the error asks for (never so slow that stiction holds the wheels), for wheels
 /// `half_track_m` from the centre.
@@ -380,5 +424,30 @@ mod tests {
         let goal = Goal { heading: Some(1.5), ..goal };
         let d = drive(&cfg, &RobotModel::CMUNITED99, pose, &goal, &[], FIELD);
         assert!(!d.arrived && d.wheels.right > 0.0 && d.wheels.left < 0.0, "turns left on the spot: {d:?}");
+    }
+
+    #[test]
+    fn near_a_pose_it_turns_to_the_heading_then_moves_only_along_it() {
+        let cfg = MotionConfig::default();
+        let robot = RobotModel::CMUNITED99;
+        let goal = Goal { target: Vec2::ZERO, heading: Some(0.0), arrive_in_s: None, facing: Facing::Either };
+        let at = |x: f32, y: f32, heading: f32| Pose { position: Vec2::new(x, y), heading, reversing: false };
+        // 3 cm short along the heading, 30° off it: a turn on the spot first (no drive to the
+        // point, whose direction is the heading's already).
+        let w = drive(&cfg, &robot, at(-0.03, 0.0, -0.5), &goal, &[], FIELD).wheels;
+        assert!(w.left < 0.0 && w.right > 0.0 && (w.left + w.right).abs() < 1e-6, "turns on the spot: {w:?}");
+        // Lined up: forward 3 cm short, back 3 cm past, slowly, without turning.
+        for (x, sign) in [(-0.03, 1.0), (0.03, -1.0)] {
+            let w = drive(&cfg, &robot, at(x, 0.005, 0.0), &goal, &[], FIELD).wheels;
+            assert!(w.left * sign > 0.0 && w.right * sign > 0.0, "{x}: {w:?}");
+            assert!((w.left - w.right).abs() < 0.01 && w.left.abs() <= 0.15, "{x}: {w:?}");
+        }
+        // Lined up with the pose 8 mm to the side and 4 mm along: it stands (a sideways step
+        // is not a differential drive's; within the arrival distance it has arrived).
+        let d = drive(&cfg, &robot, at(-0.004, 0.008, 0.0), &goal, &[], FIELD);
+        assert!(d.arrived && d.wheels.left == 0.0 && d.wheels.right == 0.0, "{d:?}");
+        // 2 cm to the side: not the final stage; the approach goes for the point.
+        let w = drive(&cfg, &robot, at(-0.03, 0.02, 0.0), &goal, &[], FIELD).wheels;
+        assert!(w.left > w.right, "turns right, towards the point: {w:?}");
     }
 }
