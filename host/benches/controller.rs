@@ -40,6 +40,7 @@ fn benches(c: &mut Criterion) {
             heading: Some(0.6 * i as f32),
             arrive_in_s: None,
             facing: Facing::Either,
+            final_stage: false,
         })
         .collect();
     c.bench_function("controller tick, 5 robots among 10 obstacles", |b| {

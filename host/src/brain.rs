@@ -661,8 +661,19 @@ impl Brain {
                     used != target && slot.adjusted_to.is_none_or(|a| (a - used).length() > ADJUST_REPORT_M);
                 let note =
                     (moved && report).then_some(Note::TargetAdjusted { id: r.id, requested: target, used });
-                let (action, holding) =
-                    skills::goto::goto(&cx, &skills.goto, pose, used, heading, &obstacles, slot.holding);
+                let (action, holding) = skills::goto::goto(
+                    &cx,
+                    &skills.goto,
+                    pose,
+                    used,
+                    heading,
+                    &obstacles,
+                    ball,
+                    // (Only a pose given by `set_task`: the strategy's move every tick, and a
+                    // robot of the strategy's keeps its last one while the ball is hidden.)
+                    slot.assigned && report,
+                    slot.holding,
+                );
                 let adjusted = if used == target {
                     None
                 } else if moved {

@@ -23,6 +23,10 @@ pub struct Goal {
     pub arrive_in_s: Option<f32>,
     /// Which faces may lead.
     pub facing: Facing,
+    /// Whether the final stage of a pose (`MotionConfig::final_radius_m`: a turn on the spot,
+    /// then along the heading) may be used: only where nothing a turn could sweep (the ball)
+    /// lies within a corner's reach.
+    pub final_stage: bool,
 }
 
 /// Limits and gains of the controller; all named configuration values. The robot's size and
@@ -266,8 +270,8 @@ fn drive_forward(
     // it); farther to the side, the approach below drives to the point first.
     let final_stage = goal.heading.filter(|&h| {
         let side = to.perp_dot(Vec2::new(h.cos(), h.sin())).abs();
-        goal.arrive_in_s.is_none()
-            && goal.facing == Facing::Either
+        goal.final_stage
+            && goal.arrive_in_s.is_none()
             && d <= cfg.final_radius_m
             && side <= cfg.arrive_distance_m
     });
@@ -388,8 +392,13 @@ mod tests {
     fn a_target_behind_is_turned_to_by_a_kicker_and_backed_into_otherwise() {
         let cfg = MotionConfig::default();
         let pose = Pose { position: Vec2::ZERO, heading: 0.0, reversing: false };
-        let goal =
-            Goal { target: Vec2::new(-1.0, 0.0), heading: None, arrive_in_s: None, facing: Facing::Forward };
+        let goal = Goal {
+            target: Vec2::new(-1.0, 0.0),
+            heading: None,
+            arrive_in_s: None,
+            facing: Facing::Forward,
+            final_stage: false,
+        };
         let w = drive(&cfg, &RobotModel::CMUNITED99, pose, &goal, &[], FIELD).wheels;
         assert!(w.left * w.right < 0.0, "turns on the spot: {w:?}");
         let goal = Goal { facing: Facing::Either, ..goal };
@@ -419,7 +428,13 @@ mod tests {
     fn arrived_needs_position_and_heading() {
         let cfg = MotionConfig::default();
         let pose = Pose { position: Vec2::new(0.005, 0.0), heading: 0.5, reversing: false };
-        let goal = Goal { target: Vec2::ZERO, heading: Some(0.5), arrive_in_s: None, facing: Facing::Either };
+        let goal = Goal {
+            target: Vec2::ZERO,
+            heading: Some(0.5),
+            arrive_in_s: None,
+            facing: Facing::Either,
+            final_stage: false,
+        };
         assert!(drive(&cfg, &RobotModel::CMUNITED99, pose, &goal, &[], FIELD).arrived);
         let goal = Goal { heading: Some(1.5), ..goal };
         let d = drive(&cfg, &RobotModel::CMUNITED99, pose, &goal, &[], FIELD);
@@ -430,7 +445,13 @@ mod tests {
     fn near_a_pose_it_turns_to_the_heading_then_moves_only_along_it() {
         let cfg = MotionConfig::default();
         let robot = RobotModel::CMUNITED99;
-        let goal = Goal { target: Vec2::ZERO, heading: Some(0.0), arrive_in_s: None, facing: Facing::Either };
+        let goal = Goal {
+            target: Vec2::ZERO,
+            heading: Some(0.0),
+            arrive_in_s: None,
+            facing: Facing::Either,
+            final_stage: true,
+        };
         let at = |x: f32, y: f32, heading: f32| Pose { position: Vec2::new(x, y), heading, reversing: false };
         // 3 cm short along the heading, 30° off it: a turn on the spot first (no drive to the
         // point, whose direction is the heading's already).

@@ -212,7 +212,8 @@ pub fn goto(seed: u64, obstacles: usize, brain: BrainConfig) -> GotoOutcome {
     let mut lp = SimLoop::new(config, &setup, brain);
     let (t, th) = target;
     let _ = lp.brain.set_task(0, Task::Goto { target: t, heading: th });
-    let goal = Goal { target: t, heading: Some(th), arrive_in_s: None, facing: Facing::Either };
+    let goal =
+        Goal { target: t, heading: Some(th), arrive_in_s: None, facing: Facing::Either, final_stage: false };
     let pose = Pose { position: start.0, heading: start.1, reversing: false };
     let (features, _) = motion::chosen_features(&brain.motion, pose, &goal);
     let mut contact = false;
@@ -494,7 +495,8 @@ pub fn reach(seed: u64, mut brain: BrainConfig) -> ReachOutcome {
     let contact = robot.half_size_m + config.ball.radius;
     let to = ball - start.0;
     let meet = ball - to / to.length() * contact;
-    let goal = Goal { target: meet, heading: None, arrive_in_s: None, facing: Facing::Either };
+    let goal =
+        Goal { target: meet, heading: None, arrive_in_s: None, facing: Facing::Either, final_stage: false };
     let pose = Pose { position: start.0, heading: start.1, reversing: false };
     let (features, _) = motion::chosen_features(&brain.motion, pose, &goal);
     let setup = Setup {

@@ -22,11 +22,21 @@ pub struct GotoConfig {
     /// … or this far from the heading, rad: wider than the controller's arrival, so that the
     /// camera's noise does not set it hunting round the pose.
     pub hold_heading_rad: f32,
+    /// The final stage of the pose (a turn on the spot, then along the heading:
+    /// `MotionConfig::final_radius_m`) is taken only with the ball farther than the robot's
+    /// corner reach and the ball's radius and this, m: a turn beside the ball would sweep it
+    /// (where a goalkeeper or a defender stands, into our goal).
+    pub final_ball_gap_m: f32,
 }
 
 impl Default for GotoConfig {
     fn default() -> Self {
-        Self { wall_gap_m: 0.005, hold_distance_m: 0.02, hold_heading_rad: 8f32.to_radians() }
+        Self {
+            wall_gap_m: 0.005,
+            hold_distance_m: 0.02,
+            hold_heading_rad: 8f32.to_radians(),
+            final_ball_gap_m: 0.05,
+        }
     }
 }
 
@@ -45,9 +55,12 @@ pub fn reachable(cx: &Context, cfg: &GotoConfig, target: Vec2, heading: f32, obs
     t
 }
 
-/// Drives to `target` (already made reachable) with `heading`, leading with either face. A
+/// Drives to `target` (already made reachable) with `heading`, leading with either face, the
+/// ball (when seen) at `ball`. A pose to `settle` at (one given to the robot, not the
+/// strategy's, which moves every tick) ends with the final stage when the ball is clear. A
 /// robot `holding` (arrived on an earlier tick) stands still while it is within the hold
 /// distance and angle. Returns the action and whether the robot is holding now.
+#[allow(clippy::too_many_arguments)]
 pub fn goto(
     cx: &Context,
     cfg: &GotoConfig,
@@ -55,6 +68,8 @@ pub fn goto(
     target: Vec2,
     heading: f32,
     obstacles: &[Obstacle],
+    ball: Option<Vec2>,
+    settle: bool,
     holding: bool,
 ) -> (Action, bool) {
     let off = (pose.position - target).length();
@@ -62,7 +77,10 @@ pub fn goto(
     if holding && off <= cfg.hold_distance_m && turned <= cfg.hold_heading_rad {
         return (Action::STILL, true);
     }
-    let goal = Goal { target, heading: Some(heading), arrive_in_s: None, facing: Facing::Either };
+    let clear = cx.robot.radius_m() + cx.ball_radius_m + cfg.final_ball_gap_m;
+    let final_stage = settle && ball.is_none_or(|b| (b - pose.position).length() > clear);
+    let goal =
+        Goal { target, heading: Some(heading), arrive_in_s: None, facing: Facing::Either, final_stage };
     let d = crate::control::motion::drive(cx.motion, cx.robot, pose, &goal, obstacles, cx.half_extent);
     (Action::drive(d.wheels), d.arrived)
 }

@@ -42,14 +42,19 @@ pub fn interception(cx: &Context, cfg: &InterceptConfig, traj: &Trajectory, pose
     };
     let t_hat = |p| motion::time_to(cx.motion, pose, short_of(p), None, Facing::Either);
     match intercept(traj, cfg.horizon_s, cfg.step_s, t_hat) {
-        Some(i) => {
-            Goal { target: i.point, heading: None, arrive_in_s: Some(i.t_star), facing: Facing::Either }
-        }
+        Some(i) => Goal {
+            target: i.point,
+            heading: None,
+            arrive_in_s: Some(i.t_star),
+            facing: Facing::Either,
+            final_stage: false,
+        },
         None => Goal {
             target: traj.samples().last().map_or(pose.position, |s| s.position),
             heading: None,
             arrive_in_s: None,
             facing: Facing::Either,
+            final_stage: false,
         },
     }
 }

@@ -230,7 +230,13 @@ fn steer(
     if pressed && !lined_up && along > 0.0 && along < cfg.tackle_within_m && lateral < along {
         // Pressed, and on the ball's goal side: no time to line up; drive into the ball (a
         // snap kick clears it once it is on the kicker).
-        let goal = Goal { target: ball, heading: None, arrive_in_s: Some(0.0), facing: Facing::Forward };
+        let goal = Goal {
+            target: ball,
+            heading: None,
+            arrive_in_s: Some(0.0),
+            facing: Facing::Forward,
+            final_stage: false,
+        };
         return Action::drive(cx.drive(pose, &goal, &[]));
     }
     let facing_aim = facing.dot(aim) > cfg.alignment_rad.cos();
@@ -266,6 +272,7 @@ fn steer(
             heading: Some(aim_angle),
             arrive_in_s: None,
             facing: Facing::Forward,
+            final_stage: false,
         };
         return Action::drive(cx.drive(pose, &goal, &obstacles));
     }
@@ -277,6 +284,7 @@ fn steer(
         heading: Some(aim_angle),
         arrive_in_s: Some(cfg.follow_through_m / speed),
         facing: Facing::Forward,
+        final_stage: false,
     };
     // The gap closes at the speed the robot has (a 10 ms pulse fired into air costs the
     // recharge time), never faster than the speed asked for.
