@@ -269,11 +269,10 @@ fn drive_forward(
     // neither a turn on the spot nor a move along the heading changes, so the robot stays in
     // it); farther to the side, the approach below drives to the point first.
     let final_stage = goal.heading.filter(|&h| {
-        let side = to.perp_dot(Vec2::new(h.cos(), h.sin())).abs();
         goal.final_stage
             && goal.arrive_in_s.is_none()
             && d <= cfg.final_radius_m
-            && side <= cfg.arrive_distance_m
+            && to.perp_dot(Vec2::new(h.cos(), h.sin())).abs() <= cfg.arrive_distance_m
     });
     if let Some(h) = final_stage {
         let e = wrap(h - pose.heading);
