@@ -71,7 +71,7 @@ impl BatteryMonitor {
     /// [`SAMPLE_PERIOD`]). A failed reading leaves the voltage as it was.
     ///
     /// # Errors
-    /// The ADC failed (the board counts it among the hardware errors).
+    /// The ADC failed (for the board to count; the Black Pill's conversion cannot fail).
     pub fn poll<A: BatteryAdc>(&mut self, adc: &mut A, now: Instant) -> Result<(), A::Error> {
         if self.next.is_some_and(|next| now.is_before(next)) {
             return Ok(());

@@ -41,7 +41,7 @@ pub struct MatchConfig {
     /// Where new match logs go (`<dir>/match-<unix ms>.mcap`).
     pub log_dir: PathBuf,
     /// Serve the live viewer on this address (`"127.0.0.1:8099"`; none: only with `--viewer`).
-    /// An address off the loopback still needs `--viewer-public`.
+    /// An address off the loopback also needs `--viewer-public` on the command line.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub viewer: Option<std::net::SocketAddr>,
 }

@@ -205,7 +205,7 @@ struct ViewerArgs {
     viewer: Option<std::net::SocketAddr>,
     /// Let the viewer serve an address off this machine's loopback (the whole network can
     /// then watch).
-    #[arg(long, requires = "viewer")]
+    #[arg(long)]
     viewer_public: bool,
 }
 
@@ -578,6 +578,7 @@ fn field_match(a: &MatchArgs) -> Result<()> {
     let radio_config = setup.radio(a);
     // Every input is checked before the radio opens, so a bad one never moves a robot.
     let (mut source, camera_path) = setup.vision(a)?;
+    let viewer = a.viewer.serve(setup.file.field_match.viewer, &brain_config.field)?;
     let (log, log_path) = setup.log(a, &brain_config)?;
     let (port, baud) = (radio_config.port.clone(), radio_config.baud);
     let mut radio = match host::io::serial::SerialRadio::open(radio_config) {
@@ -601,7 +602,6 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         side,
         log_path.display()
     );
-    let viewer = a.viewer.serve(setup.file.field_match.viewer, &brain_config.field)?;
     let show = |v: &host::io::view::FieldView| viewer.as_ref().inspect(|w| w.show(v)).map_or((), |_| ());
     let stats = play_logged(&mut source, &mut radio, brain_config, &game, log, show, &stop)?;
     println!(
@@ -672,9 +672,10 @@ mod node {
                 let (brain_config, game, side) = setup.brain(a)?;
                 // The bus first: a log is made only for a brain that can run.
                 let bus = open("brain")?;
-                let (log, log_path) = setup.log(a, &brain_config)?;
                 let mut source = BusDetections::new(&bus)?;
                 let mut sink = BusCommands::new(&bus)?;
+                let views = bus.view_publisher()?;
+                let (log, log_path) = setup.log(a, &brain_config)?;
                 tracing::info!(
                     "node brain: {:?} defending the {side:?} goal, {prefix}/detections onto {prefix}/commands; log {}",
                     brain_config.team,
@@ -683,7 +684,6 @@ mod node {
                 // Ctrl-C and SIGTERM reach the bus, whose source then ends the loop.
                 let stop = std::sync::atomic::AtomicBool::new(false);
                 // Each tick's picture for a viewer node (its loss is told once: the match goes on).
-                let views = bus.view_publisher()?;
                 let mut told = false;
                 let show = |v: &host::io::view::FieldView| {
                     if let Err(e) = views.send(v)
@@ -725,8 +725,11 @@ mod node {
                 tracing::info!("node viewer: {prefix}/view onto {}", viewer.url());
                 // A browser wants no more than its screen's rate; the newest view each time.
                 while bus.wait(core::time::Duration::from_millis(5)) {
-                    if let Some(view) = views.latest()? {
-                        viewer.show_json(&view);
+                    match views.latest() {
+                        Ok(Some(view)) => viewer.show_json(&view),
+                        Ok(None) => {}
+                        // A message that is not a view is dropped, named; the viewer goes on.
+                        Err(e) => tracing::warn!("node viewer: {e}"),
                     }
                 }
                 println!("views shown {}", viewer.shown());

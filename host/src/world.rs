@@ -87,6 +87,12 @@ impl WorldModel {
         }
     }
 
+    /// The frame the beliefs are in (the latest update's): +1 when we attack the field's +x
+    /// goal, -1 its -x goal.
+    pub fn attack_sign(&self) -> f32 {
+        self.frame.sign()
+    }
+
     /// The filters' configuration.
     pub fn config(&self) -> &WorldConfig {
         &self.config

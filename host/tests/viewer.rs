@@ -141,9 +141,9 @@ fn a_screenshot_shows_the_ball_and_the_robots_where_the_state_puts_them() {
     let dir = std::env::temp_dir().join(format!("cmunited-viewer-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let mut play = Command::new(env!("CARGO_BIN_EXE_cmunited"))
-        // Against `idle` our attackers have the ball moving by then (so a view drawn for another
-        // tick than the one it says would be caught).
-        .args(["play", "--half-s", "4", "--seed", "3", "--opponent", "idle", "--viewer", "127.0.0.1:0"])
+        // Halves long enough that the screenshot (2-5 s in, on a busy machine) falls in the
+        // first, with play going on round it.
+        .args(["play", "--half-s", "8", "--seed", "3", "--opponent", "idle", "--viewer", "127.0.0.1:0"])
         .current_dir(&dir)
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit())
@@ -173,13 +173,17 @@ fn a_screenshot_shows_the_ball_and_the_robots_where_the_state_puts_them() {
     let log = dir.join(log);
     let scene = scene(&log, seq);
     let entities = scene["entities"].as_array().expect("entities");
-    let ball_of = |s: &serde_json::Value| {
+    // Every entity's place on the screen in a scene, by id.
+    let places = |s: &serde_json::Value| -> std::collections::BTreeMap<String, (f64, f64)> {
         s["entities"]
             .as_array()
             .expect("entities")
             .iter()
-            .find(|e| e["id"] == "ball")
-            .map(|e| position(e, "spheres"))
+            .map(|e| {
+                let kind = if e["id"] == "ball" { "spheres" } else { "cubes" };
+                (e["id"].as_str().expect("id").to_string(), position(e, kind))
+            })
+            .collect()
     };
     let (mut ours, mut theirs, mut ball) = (0, 0, None);
     for e in entities {
@@ -210,12 +214,19 @@ fn a_screenshot_shows_the_ball_and_the_robots_where_the_state_puts_them() {
         }
         None => assert!(orange.is_empty(), "no ball in the scene, yet {} pixels of its colour", orange.len()),
     }
-    // The check has teeth: two ticks either side, the ball is elsewhere on the screen.
-    let (before, after) = (ball_of(&self::scene(&log, seq - 2)), ball_of(&self::scene(&log, seq + 2)));
-    let (b, a, now) = (before.expect("a ball"), after.expect("a ball"), ball.expect("a ball"));
-    assert!(
-        (b.0 - now.0).hypot(b.1 - now.1) > 3.0 && (a.0 - now.0).hypot(a.1 - now.1) > 3.0,
-        "the ball hardly moved around view {seq}: the screenshot cannot tell views apart"
-    );
+    // The check has teeth: two ticks either side, something (the ball, a robot) is more than
+    // 3 px elsewhere on the screen, so a page that drew another tick's view would fail it.
+    let now = places(&scene);
+    for other in [seq - 2, seq + 2] {
+        let then = places(&self::scene(&log, other));
+        let moved = now
+            .iter()
+            .filter_map(|(id, p)| then.get(id).map(|q| (p.0 - q.0).hypot(p.1 - q.1)))
+            .fold(0.0, f64::max);
+        assert!(
+            moved > 3.0,
+            "nothing moved between views {other} and {seq}: the screenshot cannot tell them apart"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

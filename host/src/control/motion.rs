@@ -25,7 +25,8 @@ pub struct Goal {
     pub facing: Facing,
     /// Whether the final stage of a pose (`MotionConfig::final_radius_m`: a turn on the spot,
     /// then along the heading) may be used: only where nothing a turn could sweep (the ball)
-    /// lies within a corner's reach.
+    /// lies within a corner's reach. (Whichever face leads: the goto skill, which leads with
+    /// either, is the one that asks for it.)
     pub final_stage: bool,
 }
 
@@ -285,10 +286,13 @@ fn drive_forward(
         // Aligned: only the part of the way along the heading is driven (what is left to the
         // side stays).
         let along = to.dot(Vec2::new(h.cos(), h.sin()));
+        // Arrived: within the arrival distance to the side (the stage's entry) and half of it
+        // along (nothing a differential drive can still mend without driving round).
         if along.abs() <= 0.5 * cfg.arrive_distance_m {
-            return Drive { wheels: still, t_hat, arrived: false };
+            return Drive { wheels: still, t_hat, arrived: true };
         }
-        let v = (cfg.final_gain_per_s * along.abs()).clamp(FINAL_MIN_SPEED_M_S, cfg.max_speed_m_s);
+        // (`max`, then `min`: a configured top speed below the least one never panics.)
+        let v = (cfg.final_gain_per_s * along.abs()).max(FINAL_MIN_SPEED_M_S).min(cfg.max_speed_m_s);
         let v = v.copysign(along);
         let turn = cfg.turn_gain * e * robot.half_track_m;
         return Drive { wheels: WheelSpeeds { left: v - turn, right: v + turn }, t_hat, arrived: false };
@@ -316,9 +320,9 @@ fn drive_forward(
         if d < 2.0 * cfg.clearance_c_m { bounds.including(goal.target.clamp(-fits, fits)) } else { bounds };
     let theta = avoid(p, pose.heading, theta, d, obstacles, bounds);
     let v = match goal.arrive_in_s {
-        Some(t) if t > 1e-3 => (d / t).clamp(cfg.min_speed_m_s, cfg.max_speed_m_s),
+        Some(t) if t > 1e-3 => (d / t).max(cfg.min_speed_m_s).min(cfg.max_speed_m_s),
         Some(_) => cfg.max_speed_m_s,
-        None => (2.0 * cfg.stop_decel_m_s2 * d).sqrt().clamp(cfg.min_speed_m_s, cfg.max_speed_m_s),
+        None => (2.0 * cfg.stop_decel_m_s2 * d).sqrt().max(cfg.min_speed_m_s).min(cfg.max_speed_m_s),
     };
     // Slower near obstacles, so that there is time to turn round them.
     let gap = obstacles

@@ -416,8 +416,6 @@ impl MatchLog {
     }
 }
 
-/// The `/team` message: roles, the chosen action (with Table 1's row when the decision chose
-/// it), the passive attackers' places, in the field frame (`sign` turns the brain's frame back).
 /// `view` as a `foxglove.SceneUpdate` in the frame `field`: robots as cubes (ours with their id
 /// and role above them), the ball as a sphere and its predicted path as a line.
 fn scene(view: &FieldView) -> Value {

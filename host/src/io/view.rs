@@ -86,13 +86,17 @@ pub struct ActionView {
     /// The action.
     #[serde(flatten)]
     pub choice: Choice,
-    /// Pr_pass (1 for a shot).
+    /// Pr_pass (1 for a shot); absent when the action was not chosen by its value.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub pr_pass: Option<f32>,
     /// Pr_shoot.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub pr_shoot: Option<f32>,
     /// Time to complete it, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub time_s: Option<f32>,
     /// Value = Pr_pass · Pr_shoot / time.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub value: Option<f32>,
 }
 
@@ -161,9 +165,9 @@ impl FieldView {
     /// The picture of `brain`, which has just ticked on `input`.
     pub fn of(input: &TickInput, brain: &Brain) -> Self {
         let us = brain.config().team;
-        // A game state the brain refused still draws, in the frame it would have meant.
-        let s = input.game.attack_sign(us).unwrap_or(1.0);
         let world = brain.world();
+        // The world's own frame (a game state the brain refused leaves it as it was).
+        let s = world.attack_sign();
         let team = brain.team();
         let ours = world
             .ours

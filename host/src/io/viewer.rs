@@ -35,8 +35,12 @@ pub const DEFAULT_ADDR: &str = "127.0.0.1:8099";
 /// Browsers served at once; more are answered 503.
 pub const MAX_CLIENTS: usize = 16;
 
-/// How long a browser may take to send its request, s.
+/// How long a browser may take to send its whole request head, s.
 const REQUEST_TIMEOUT_S: u64 = 5;
+
+/// How long one view may take to go out to a browser before it is given up, s (a browser that
+/// stopped reading frees its slot).
+const SEND_TIMEOUT_S: u64 = 1;
 
 /// The longest request head read, bytes.
 const MAX_REQUEST_BYTES: usize = 8192;
@@ -187,13 +191,18 @@ struct Request {
     upgrade: bool,
 }
 
-/// Reads a request head (up to the blank line), at most [`MAX_REQUEST_BYTES`].
-fn read_request<R: BufRead>(reader: &mut R) -> std::io::Result<Request> {
+/// Reads a request head (up to the blank line), at most [`MAX_REQUEST_BYTES`]; `more_time`
+/// sets the time left for the next read (the whole head has one deadline).
+fn read_request<R: BufRead>(
+    reader: &mut R,
+    mut more_time: impl FnMut() -> std::io::Result<()>,
+) -> std::io::Result<Request> {
     let bad = |what: &str| std::io::Error::new(std::io::ErrorKind::InvalidData, what.to_string());
     let mut request = Request::default();
     let mut read = 0;
     let mut line = String::new();
     for i in 0.. {
+        more_time()?;
         line.clear();
         let n = <&mut R as std::io::Read>::take(&mut *reader, (MAX_REQUEST_BYTES - read) as u64)
             .read_line(&mut line)?;
@@ -234,9 +243,17 @@ fn respond(stream: &mut TcpStream, status: &str, kind: &str, body: &[u8]) -> std
 }
 
 fn client(mut stream: TcpStream, shared: &Shared) -> std::io::Result<()> {
-    stream.set_read_timeout(Some(Duration::from_secs(REQUEST_TIMEOUT_S)))?;
+    let deadline = std::time::Instant::now() + Duration::from_secs(REQUEST_TIMEOUT_S);
+    let timer = stream.try_clone()?;
+    let more_time = || {
+        let left = deadline.saturating_duration_since(std::time::Instant::now());
+        if left.is_zero() {
+            return Err(std::io::Error::new(std::io::ErrorKind::TimedOut, "request head too slow"));
+        }
+        timer.set_read_timeout(Some(left))
+    };
     let mut reader = BufReader::new(stream.try_clone()?);
-    let request = match read_request(&mut reader) {
+    let request = match read_request(&mut reader, more_time) {
         Ok(r) => r,
         Err(e) => {
             let _ = respond(&mut stream, "400 Bad Request", "text/plain", format!("{e}\n").as_bytes());
@@ -263,6 +280,7 @@ fn client(mut stream: TcpStream, shared: &Shared) -> std::io::Result<()> {
                 // What the browser sent after its request (nothing, usually) goes to the socket.
                 let early = reader.buffer().to_vec();
                 stream.set_read_timeout(None)?;
+                stream.set_write_timeout(Some(Duration::from_secs(SEND_TIMEOUT_S)))?;
                 send_views(
                     tungstenite::WebSocket::from_partially_read(stream, early, Role::Server, None),
                     shared,
