@@ -69,18 +69,38 @@ impl RobotSide {
     }
 }
 
-fn node(stage: &str, prefix: &str, extra: &[&str]) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_cmunited"))
+/// A node's process, killed if the test ends (a failed assertion) before [`stop`] ends it.
+struct Node(Option<Child>);
+
+impl Node {
+    fn child(&mut self) -> &mut Child {
+        self.0.as_mut().expect("running")
+    }
+}
+
+impl Drop for Node {
+    fn drop(&mut self) {
+        if let Some(mut c) = self.0.take() {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+fn node(stage: &str, prefix: &str, extra: &[&str]) -> Node {
+    let child = Command::new(env!("CARGO_BIN_EXE_cmunited"))
         .args(["-v", "node", stage, "--bus-prefix", prefix])
         .args(extra)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .expect("run cmunited node")
+        .expect("run cmunited node");
+    Node(Some(child))
 }
 
-/// Asks `child` to stop (SIGTERM) and returns its output.
-fn stop(child: Child) -> std::process::Output {
+/// Asks `node` to stop (SIGTERM) and returns its output.
+fn stop(mut node: Node) -> std::process::Output {
+    let child = node.0.take().expect("running");
     let status = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().expect("kill");
     assert!(status.success());
     child.wait_with_output().expect("wait")
@@ -97,7 +117,7 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-fn brain(prefix: &str, log: &Path) -> Child {
+fn brain(prefix: &str, log: &Path) -> Node {
     let _ = std::fs::remove_file(log);
     node("brain", prefix, &["--color", "yellow", "--side", "left", "--log", log.to_str().expect("path")])
 }
@@ -125,8 +145,8 @@ fn brain_and_radio_run_as_two_processes_and_a_restarted_brain_is_picked_up_again
     assert!(robot.publish_until(&frames, &mut next, 50) >= 50, "and keep coming");
 
     // The brain dies (no clean-up: SIGKILL). Nothing more comes, and the radio runs on.
-    first.kill().expect("kill the brain");
-    let _ = first.wait();
+    first.child().kill().expect("kill the brain");
+    let _ = first.child().wait();
     std::thread::sleep(Duration::from_millis(100));
     let _ = robot.frames();
     for _ in 0..20 {
@@ -186,7 +206,8 @@ fn a_viewer_node_shows_the_brain_nodes_pictures() {
     let log = dir.join("viewed.mcap");
     let brain = brain(&prefix, &log);
     let mut viewer = node("viewer", &prefix, &["--viewer", "127.0.0.1:0"]);
-    let mut lines = std::io::BufRead::lines(std::io::BufReader::new(viewer.stdout.take().expect("stdout")));
+    let mut lines =
+        std::io::BufRead::lines(std::io::BufReader::new(viewer.child().stdout.take().expect("stdout")));
     let url = lines
         .by_ref()
         .map(|l| l.expect("a line"))
