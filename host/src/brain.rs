@@ -671,7 +671,7 @@ impl Brain {
                     ball,
                     // (Only a pose given by `set_task`: the strategy's move every tick, and a
                     // robot of the strategy's keeps its last one while the ball is hidden.)
-                    slot.assigned && report,
+                    slot.assigned,
                     slot.holding,
                 );
                 let adjusted = if used == target {

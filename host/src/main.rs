@@ -217,10 +217,18 @@ impl ViewerArgs {
         configured: Option<std::net::SocketAddr>,
         field: &proto::geom::FieldGeometry,
     ) -> Result<Option<host::io::viewer::Viewer>> {
-        let Some(addr) = self.viewer.or(configured) else { return Ok(None) };
+        self.viewer.or(configured).map(|addr| self.serve_on(addr, field)).transpose()
+    }
+
+    /// The viewer serving on `addr` (its address printed).
+    fn serve_on(
+        &self,
+        addr: std::net::SocketAddr,
+        field: &proto::geom::FieldGeometry,
+    ) -> Result<host::io::viewer::Viewer> {
         let v = host::io::viewer::Viewer::serve(addr, self.viewer_public, field)?;
         println!("viewer: {}", v.url());
-        Ok(Some(v))
+        Ok(v)
     }
 }
 
@@ -602,7 +610,11 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         side,
         log_path.display()
     );
-    let show = |v: &host::io::view::FieldView| viewer.as_ref().inspect(|w| w.show(v)).map_or((), |_| ());
+    let show = |v: &host::io::view::FieldView| {
+        if let Some(w) = &viewer {
+            w.show(v);
+        }
+    };
     let stats = play_logged(&mut source, &mut radio, brain_config, &game, log, show, &stop)?;
     println!(
         "ticks {}, frames refused {}, ticks unsent {}; {}",
@@ -713,15 +725,14 @@ mod node {
                 println!("ticks unsent {unsent}; {}", super::radio_summary(&radio));
             }
             Stage::Viewer => {
+                // A viewer node serves whether or not it was given an address.
                 let addr = match a.viewer.viewer.or(setup.file.field_match.viewer) {
                     Some(addr) => addr,
                     None => host::io::viewer::DEFAULT_ADDR.parse()?,
                 };
-                let viewer =
-                    host::io::viewer::Viewer::serve(addr, a.viewer.viewer_public, &setup.file.brain.field)?;
+                let viewer = a.viewer.serve_on(addr, &setup.file.brain.field)?;
                 let bus = open("viewer")?;
                 let views = bus.view_subscriber()?;
-                println!("viewer: {}", viewer.url());
                 tracing::info!("node viewer: {prefix}/view onto {}", viewer.url());
                 // A browser wants no more than its screen's rate; the newest view each time.
                 while bus.wait(core::time::Duration::from_millis(5)) {

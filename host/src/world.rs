@@ -87,10 +87,10 @@ impl WorldModel {
         }
     }
 
-    /// The frame the beliefs are in (the latest update's): +1 when we attack the field's +x
-    /// goal, -1 its -x goal.
-    pub fn attack_sign(&self) -> f32 {
-        self.frame.sign()
+    /// The frame the beliefs are in (the latest update's; its calls turn them back to the
+    /// field's).
+    pub fn frame(&self) -> AttackFrame {
+        self.frame
     }
 
     /// The filters' configuration.

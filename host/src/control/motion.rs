@@ -269,26 +269,21 @@ fn drive_forward(
     // The final stage: near the pose and no more than an arrival's distance to its side (which
     // neither a turn on the spot nor a move along the heading changes, so the robot stays in
     // it); farther to the side, the approach below drives to the point first.
-    let final_stage = goal.heading.filter(|&h| {
-        goal.final_stage
-            && goal.arrive_in_s.is_none()
-            && d <= cfg.final_radius_m
-            && to.perp_dot(Vec2::new(h.cos(), h.sin())).abs() <= cfg.arrive_distance_m
-    });
-    if let Some(h) = final_stage {
+    let final_stage = goal
+        .heading
+        .filter(|_| goal.final_stage && goal.arrive_in_s.is_none() && d <= cfg.final_radius_m)
+        .map(|h| (h, Vec2::new(h.cos(), h.sin())))
+        .filter(|&(_, dir)| to.perp_dot(dir).abs() <= cfg.arrive_distance_m);
+    if let Some((h, dir)) = final_stage {
         let e = wrap(h - pose.heading);
         if e.abs() > cfg.arrive_heading_rad {
             return Drive { wheels: turn_on_spot(cfg, robot.half_track_m, e), t_hat, arrived: false };
         }
-        if d <= cfg.arrive_distance_m {
-            return Drive { wheels: still, t_hat, arrived: true };
-        }
         // Aligned: only the part of the way along the heading is driven (what is left to the
-        // side stays).
-        let along = to.dot(Vec2::new(h.cos(), h.sin()));
-        // Arrived: within the arrival distance to the side (the stage's entry) and half of it
-        // along (nothing a differential drive can still mend without driving round).
-        if along.abs() <= 0.5 * cfg.arrive_distance_m {
+        // side stays). Arrived within the arrival distance, or within the stage's side limit
+        // and half of it along (nothing a differential drive can mend without driving round).
+        let along = to.dot(dir);
+        if d <= cfg.arrive_distance_m || along.abs() <= 0.5 * cfg.arrive_distance_m {
             return Drive { wheels: still, t_hat, arrived: true };
         }
         // (`max`, then `min`: a configured top speed below the least one never panics.)

@@ -368,8 +368,7 @@ impl MatchLog {
             Channel::Filter,
             t,
             &json!({ "ball_filter": view.ball_filter, "ball": view.ball, "ball_velocity": view.ball_velocity,
-                     "ours": view.ours.iter().map(|r| json!({ "id": r.id, "x": r.x, "y": r.y, "heading": r.heading,
-                         "vx": r.vx, "vy": r.vy, "turn_rate": r.turn_rate })).collect::<Vec<_>>() }),
+                     "ours": view.ours }),
         )?;
         self.write(Channel::Commands, t, &CommandsMsg::from(commands))
     }

@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use crate::{
     brain::Brain,
-    geom::wrap,
+    geom::Vec2,
     runtime::TickInput,
     strategy::{Team, action_selection::Choice, roles::Role},
 };
@@ -166,26 +166,33 @@ impl FieldView {
     pub fn of(input: &TickInput, brain: &Brain) -> Self {
         let us = brain.config().team;
         let world = brain.world();
-        // The world's own frame (a game state the brain refused leaves it as it was).
-        let s = world.attack_sign();
+        // The world's own frame, turned back (a game state the brain refused leaves it as it was).
+        let f = world.frame();
+        let xy = |v: Vec2| {
+            let q = f.point(v);
+            [q.x, q.y]
+        };
         let team = brain.team();
         let ours = world
             .ours
             .iter()
-            .map(|r| RobotView {
-                id: r.id,
-                x: r.position.x * s,
-                y: r.position.y * s,
-                heading: if s > 0.0 { r.heading } else { wrap(r.heading + core::f32::consts::PI) },
-                vx: r.velocity.x * s,
-                vy: r.velocity.y * s,
-                turn_rate: r.turn_rate,
-                role: team.role(r.id),
+            .map(|r| {
+                let ([x, y], [vx, vy]) = (xy(r.position), xy(r.velocity));
+                RobotView {
+                    id: r.id,
+                    x,
+                    y,
+                    heading: f.heading(r.heading),
+                    vx,
+                    vy,
+                    turn_rate: r.turn_rate,
+                    role: team.role(r.id),
+                }
             })
             .collect();
         let path = world
             .ball_trajectory(PATH_HORIZON_S, PATH_STEP_S)
-            .map(|p| p.samples().iter().map(|q| [q.position.x * s, q.position.y * s]).collect())
+            .map(|p| p.samples().iter().map(|q| xy(q.position)).collect())
             .unwrap_or_default();
         Self {
             t_s: input.t_s(),
@@ -193,9 +200,9 @@ impl FieldView {
             robot: brain.config().robot,
             game: GameView::from(&input.game),
             ours,
-            theirs: world.theirs.iter().map(|p| [p.x * s, p.y * s]).collect(),
-            ball: world.ball.map(|b| [b.x * s, b.y * s]),
-            ball_velocity: [world.ball_velocity.x * s, world.ball_velocity.y * s],
+            theirs: world.theirs.iter().map(|&p| xy(p)).collect(),
+            ball: world.ball.map(xy),
+            ball_velocity: xy(world.ball_velocity),
             ball_filter: world.ball_filter().and_then(|f| {
                 // (The filter works in the field frame, on the detections as they come.)
                 let e = f.estimate()?;
@@ -212,7 +219,13 @@ impl FieldView {
                 })
             }),
             path,
-            places: team.places().map(|(id, p)| PlaceView { id, x: p.x * s, y: p.y * s }).collect(),
+            places: team
+                .places()
+                .map(|(id, p)| {
+                    let [x, y] = xy(p);
+                    PlaceView { id, x, y }
+                })
+                .collect(),
             action: action_of(team),
         }
     }

@@ -124,7 +124,10 @@ impl Viewer {
 
     /// Shows `view` to every browser connected (the newest view replaces one not yet sent).
     pub fn show(&self, view: &FieldView) {
-        self.show_json(&json!(view).to_string());
+        // (A FieldView always serializes: plain numbers and strings.)
+        if let Ok(text) = serde_json::to_string(view) {
+            self.show_json(&text);
+        }
     }
 
     /// Shows a view given as JSON text (a [`FieldView`] that came over the process bus, checked
