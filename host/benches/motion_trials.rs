@@ -141,6 +141,12 @@ fn main() {
             pct(own, shots.len())
         );
         by_place(&shots, |s| s.place, |s| s.goal_s.is_some());
+        let hard: Vec<_> = shots.iter().filter(|s| s.at_side_wall_or_corner()).collect();
+        println!(
+            "    within {:.0} cm of a side wall or in a corner: {} (target 70 %)",
+            trials::AT_SIDE_WALL_M * 100.0,
+            pct(hard.iter().filter(|s| s.goal_s.is_some()).count(), hard.len())
+        );
         if std::env::var("SHOW_FAILS").is_ok() {
             for (k, s) in shots.iter().enumerate().filter(|(_, s)| s.goal_s.is_none()) {
                 println!(

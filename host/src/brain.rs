@@ -523,7 +523,7 @@ impl Brain {
     /// and the ball is seen.
     fn plan(&mut self, game: &GameState, trajectory: Option<&Trajectory>) -> Plans {
         let c = &self.config;
-        let (Some(ball), false) = (self.play_ball(true), c.strategy.variant == Variant::None) else {
+        let (Some(ball), false) = (self.play_ball(), c.strategy.variant == Variant::None) else {
             return Plans::new();
         };
         let ours: heapless::Vec<RobotBelief, MAX_ROBOTS> = self
@@ -558,14 +558,14 @@ impl Brain {
         self.team.plan(&c.strategy, &scene, &pinned, restart)
     }
 
-    /// The ball the robots play: the world model's, or, for the strategy's tasks (`planned`),
-    /// where it was last seen within [`StrategyConfig::ball_memory_s`] (a ball hidden under a
-    /// robot is still there).
-    fn play_ball(&self, planned: bool) -> Option<Vec2> {
+    /// The ball the robots play: the world model's, or where it was last seen within
+    /// [`StrategyConfig::ball_memory_s`] (a ball hidden under a robot is still there; a robot
+    /// told to shoot it must not stop dead beside it).
+    fn play_ball(&self) -> Option<Vec2> {
         let memory = f64::from(self.config.strategy.ball_memory_s);
-        self.world.ball.or_else(|| {
-            self.last_ball.filter(|(_, t)| planned && self.world.now_s - t <= memory).map(|(b, _)| b)
-        })
+        self.world
+            .ball
+            .or_else(|| self.last_ball.filter(|(_, t)| self.world.now_s - t <= memory).map(|(b, _)| b))
     }
 
     /// Every robot but `id`, as obstacles. `contest`: the robot is going for the ball, so
@@ -619,7 +619,7 @@ impl Brain {
         let pose = Pose { position: r.position, heading: wrap(r.heading + led * lead), reversing };
         let contest = !report && matches!(slot.task, Task::Shoot { .. });
         let mut obstacles = self.obstacles(r.id, contest);
-        let ball = self.play_ball(!report);
+        let ball = self.play_ball();
         // A cover is a goto that keeps off the ball from its upfield side (never pushing it
         // towards our goal).
         let task = match slot.task {
@@ -796,6 +796,23 @@ mod tests {
             brain.tick(&frame(f64::from(i) / 60.0), game);
         }
         brain.output().clone()
+    }
+
+    #[test]
+    fn a_robot_told_to_shoot_goes_on_for_a_ball_the_camera_loses() {
+        let mut b = Brain::default();
+        assert!(b.set_task(0, Task::Shoot { target: Vec2::new(1.37, 0.0) }));
+        run(&mut b, &GameState::RUNNING, 20);
+        // Hidden (under a robot, say) for a second, twice the filter's `lost_after_s`.
+        let mut out = None;
+        for i in 20..80 {
+            let mut f = frame(f64::from(i) / 60.0);
+            f.ball_seen = 0;
+            out = Some(b.tick(&f, &GameState::RUNNING).clone());
+        }
+        assert!(b.world().ball.is_none(), "the filter still sees it");
+        let c = out.expect("ticks").commands.commands()[0];
+        assert!(c.left_m_s.abs() + c.right_m_s.abs() > 0.1, "stopped dead: {c:?}");
     }
 
     #[test]

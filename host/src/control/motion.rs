@@ -52,9 +52,6 @@ pub struct MotionConfig {
     pub near_obstacle_speed_m_s: f32,
     /// … and 1/s.
     pub near_obstacle_gain: f32,
-    /// Kept this far inside the walls (the robot's centre), m: where the shooting skill finds
-    /// room behind a ball.
-    pub wall_margin_m: f32,
     /// The robot's body is kept this far off the walls at whatever heading it has, m.
     pub wall_gap_m: f32,
     /// This near a pose's target the robot goes straight to the point and turns there, m.
@@ -105,7 +102,6 @@ impl Default for MotionConfig {
             obstacle_clearance_m: 0.10,
             near_obstacle_speed_m_s: 0.5,
             near_obstacle_gain: 1.5,
-            wall_margin_m: 0.09,
             wall_gap_m: 0.01,
             direct_within_m: 0.04,
             arrive_distance_m: 0.012,

@@ -342,12 +342,53 @@ pub struct ShootOutcome {
     pub own_goal: bool,
     /// Where the ball was.
     pub place: Place,
+    /// The ball's centre's distance from the nearer side (long) wall at the start, m.
+    pub side_wall_m: f32,
+}
+
+/// Issue 10's class of hard shots: a ball within this distance of a side wall (centre to
+/// wall), m, or in a corner.
+pub const AT_SIDE_WALL_M: f32 = 0.06;
+
+impl ShootOutcome {
+    /// Whether the ball was within [`AT_SIDE_WALL_M`] of a side wall or in a corner.
+    pub fn at_side_wall_or_corner(&self) -> bool {
+        self.side_wall_m < AT_SIDE_WALL_M || self.place == Place::Corner
+    }
 }
 
 /// A stationary ball at a random place in the attacking half (anywhere it fits, against the
 /// walls and in the corners too), an open goal at +x, our robot from a random legal pose on the
 /// whole field shooting at the goal's centre; until the first goal, 10 s at most.
 pub fn shoot(seed: u64, brain: BrainConfig) -> ShootOutcome {
+    let (config, setup, place) = shoot_setup(seed);
+    let goal = Vec2::new(config.field.half_length(), 0.0);
+    let side_wall_m = config.field.half_width() - setup.ball_xy.1.abs();
+    let mut lp = SimLoop::new(config, &setup, brain);
+    let _ = lp.brain.set_task(0, Task::Shoot { target: goal });
+    // The trial ends at the first goal, either way, as a referee's restart would end the play.
+    while lp.sim.time() < 10.0 {
+        lp.step();
+        let first = lp.events.iter().find_map(|e| match *e {
+            Event::Game(GameEvent::Goal { team, t }) => Some((team, t)),
+            _ => None,
+        });
+        match first {
+            Some((TeamColor::Yellow, t)) => {
+                return ShootOutcome { goal_s: Some(t), own_goal: false, place, side_wall_m };
+            }
+            Some((TeamColor::Blue, _)) => {
+                return ShootOutcome { goal_s: None, own_goal: true, place, side_wall_m };
+            }
+            None => {}
+        }
+    }
+    ShootOutcome { goal_s: None, own_goal: false, place, side_wall_m }
+}
+
+/// The situation of shoot trial `seed` (see [`shoot`]): the simulator's configuration, the
+/// setup (the ball and our robot) and where the ball is.
+pub fn shoot_setup(seed: u64) -> (SimConfig, Setup, Place) {
     let mut rng = Pcg64::seed_from_u64(seed);
     let config = SimConfig { seed, ..SimConfig::default() };
     let (field, robot) = (config.field, config.robot.model);
@@ -367,28 +408,12 @@ pub fn shoot(seed: u64, brain: BrainConfig) -> ShootOutcome {
         ball_velocity: (0.0, 0.0),
         robots: vec![robot_setup(TeamColor::Yellow, 0, start)],
     };
-    let goal = Vec2::new(field.half_length(), 0.0);
-    let to_goal = goal - ball;
+    let to_goal = Vec2::new(field.half_length(), 0.0) - ball;
     let place = match place(&field, ball) {
         Place::Open if to_goal.y.atan2(to_goal.x).abs() > SHARP_ANGLE_RAD => Place::SharpAngle,
         p => p,
     };
-    let mut lp = SimLoop::new(config, &setup, brain);
-    let _ = lp.brain.set_task(0, Task::Shoot { target: goal });
-    // The trial ends at the first goal, either way, as a referee's restart would end the play.
-    while lp.sim.time() < 10.0 {
-        lp.step();
-        let first = lp.events.iter().find_map(|e| match *e {
-            Event::Game(GameEvent::Goal { team, t }) => Some((team, t)),
-            _ => None,
-        });
-        match first {
-            Some((TeamColor::Yellow, t)) => return ShootOutcome { goal_s: Some(t), own_goal: false, place },
-            Some((TeamColor::Blue, _)) => return ShootOutcome { goal_s: None, own_goal: true, place },
-            None => {}
-        }
-    }
-    ShootOutcome { goal_s: None, own_goal: false, place }
+    (config, setup, place)
 }
 
 /// Who keeps goal in a [`keeper`] trial.

@@ -10,10 +10,11 @@ use super::{Action, Context};
 use crate::{
     control::{
         avoidance::{MAX_OBSTACLES, Obstacle},
+        diff_drive::WheelSpeeds,
         motion::{self, Facing, Goal, Pose},
     },
-    filter::ball::{BallState, roll},
-    geom::{Vec2, wrap},
+    filter::ball::{BallFilterConfig, BallState, roll},
+    geom::{Vec2, body_extent, wrap},
 };
 
 /// Configuration of [`shoot`]; lengths in m, angles in rad, speeds in m/s.
@@ -26,7 +27,8 @@ pub struct ShootConfig {
     pub approach_m_s: f32,
     /// The robot lines up this far behind contact with the ball, m.
     pub standoff_gap_m: f32,
-    /// The place behind the ball must be this far inside the controller's wall margin, m.
+    /// The robot's body behind the ball, at the aim's heading, must be this far inside the
+    /// walls beyond the controller's wall gap, m.
     pub room_margin_m: f32,
     /// Each turn of the aim towards the near long wall, rad.
     pub wall_turn_step_rad: f32,
@@ -37,7 +39,10 @@ pub struct ShootConfig {
     /// Behind the ball but facing wrong: turn on the spot when within this much beyond the
     /// standoff, m …
     pub turn_in_place_depth_m: f32,
-    /// … and this fraction of the robot's half size off the aim line.
+    /// … and this fraction of the robot's half size off the aim line (no more than
+    /// `lined_up_lateral`: a robot that turned to the aim there must then be lined up; beside
+    /// the line it would go for the place behind the ball, which turns it off the aim again,
+    /// and it did that over and over by balls at a wall).
     pub turn_in_place_lateral: f32,
     /// Coming from the wrong side, the ball is an obstacle this much beyond contact, m.
     pub ball_clearance_m: f32,
@@ -68,6 +73,20 @@ pub struct ShootConfig {
     /// A snap kick takes a ball within this fraction of the half size of the face's middle
     /// (the kicker plate covers the middle 80 %).
     pub snap_lateral: f32,
+    /// A kick is fired only if, turned this much either way, its path is still no danger to
+    /// our goal (see [`kick_allowed`]), rad.
+    pub doubt_turn_rad: f32,
+    /// … and off walls giving back this share of the model's restitution.
+    pub doubt_restitution: f32,
+    /// A ball this near both an end wall and a long wall (centre to wall) is in a corner, m.
+    pub corner_within_m: f32,
+    /// Spin rate of [`spin_out`], rad/s (0: off; 23 is the wheels' top speed, 1.5 m/s, over
+    /// the half track, 0.065 m).
+    pub corner_spin_rad_s: f32,
+    /// The spin's place is this far beyond face contact with the ball, m …
+    pub corner_gap_m: f32,
+    /// … and the robot spins once within this distance of it, m.
+    pub corner_arrive_m: f32,
 }
 
 impl Default for ShootConfig {
@@ -76,12 +95,12 @@ impl Default for ShootConfig {
             alignment_rad: 8f32.to_radians(),
             approach_m_s: 0.5,
             standoff_gap_m: 0.04,
-            room_margin_m: 0.04,
+            room_margin_m: 0.01,
             wall_turn_step_rad: 10f32.to_radians(),
             wall_turn_steps: 9,
-            lined_up_lateral: 0.3,
+            lined_up_lateral: 0.4,
             turn_in_place_depth_m: 0.03,
-            turn_in_place_lateral: 0.5,
+            turn_in_place_lateral: 0.4,
             ball_clearance_m: 0.03,
             follow_through_m: 0.3,
             kicker_reach_m: 0.005,
@@ -94,6 +113,12 @@ impl Default for ShootConfig {
             rollback_danger_m_s: 1.0,
             snap_max_turn_rate_rad_s: 4.0,
             snap_lateral: 0.7,
+            doubt_turn_rad: 4f32.to_radians(),
+            doubt_restitution: 0.5,
+            corner_within_m: 0.15,
+            corner_spin_rad_s: 23.0,
+            corner_gap_m: 0.0,
+            corner_arrive_m: 0.04,
         }
     }
 }
@@ -103,11 +128,17 @@ impl Default for ShootConfig {
 /// wall, off that wall (a bank shot, the paper's robots' use of the walls) when there is room
 /// behind that line; else turned along the near long wall until there is.
 pub fn aim(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> Vec2 {
+    aim_with_room(cx, cfg, ball, target).0
+}
+
+/// [`aim`], and whether a robot fits behind the ball on it.
+fn aim_with_room(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> (Vec2, bool) {
     let standoff = cx.contact_m() + cfg.standoff_gap_m;
-    // Where a robot can stand and still move freely.
-    let room = cx.half_extent - Vec2::splat(cx.motion.wall_margin_m + cfg.room_margin_m);
+    // Where a robot facing the aim fits, with room to spare.
     let has_room = |aim: Vec2| {
         let behind = ball - aim * standoff;
+        let body = body_extent(cx.robot, aim.y.atan2(aim.x)) + cx.motion.wall_gap_m + cfg.room_margin_m;
+        let room = cx.half_extent - Vec2::splat(body);
         behind.x.abs() <= room.x && behind.y.abs() <= room.y
     };
     let mut aim = (target - ball).normalize_or(Vec2::X);
@@ -115,18 +146,40 @@ pub fn aim(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> Vec2 {
         && let Some(bank) = bank_shot(cx, ball, target)
         && has_room(bank)
     {
-        return bank;
+        return (bank, true);
     }
     for _ in 0..cfg.wall_turn_steps {
         if has_room(aim) {
-            break;
+            return (aim, true);
         }
         // Turning towards running along the near long wall moves the place behind the ball
         // away from that wall.
         let a = aim.y.atan2(aim.x) + ball.y.signum() * cfg.wall_turn_step_rad;
         aim = Vec2::new(a.cos(), a.sin());
     }
-    aim
+    (aim, has_room(aim))
+}
+
+/// A ball in a corner with no room behind it for any shot: from beside it on the field's side,
+/// facing the corner, the robot spins so that its face sweeps the ball out along the end wall
+/// towards `target` (section 4's robots play the ball off the walls).
+fn spin_out(cx: &Context, cfg: &ShootConfig, pose: Pose, ball: Vec2, target: Vec2) -> WheelSpeeds {
+    let into = Vec2::new(ball.x.signum(), ball.y.signum()).normalize();
+    let spin_room = cx.half_extent - Vec2::splat(cx.robot.radius_m() + cx.motion.wall_gap_m);
+    let place = (ball - into * (cx.contact_m() + cfg.corner_gap_m)).clamp(-spin_room, spin_room);
+    if (place - pose.position).length() > cfg.corner_arrive_m {
+        let goal = Goal {
+            target: place,
+            heading: Some(into.y.atan2(into.x)),
+            arrive_in_s: None,
+            facing: Facing::Forward,
+            final_stage: false,
+        };
+        return cx.drive(pose, &goal, &[]);
+    }
+    let sweep = into.perp_dot(target - ball).signum();
+    let v = sweep * cfg.corner_spin_rad_s * cx.robot.half_track_m;
+    WheelSpeeds { left: -v, right: v }
 }
 
 /// One shot's situation.
@@ -218,8 +271,13 @@ fn steer(
     let contact = cx.contact_m();
     let standoff = contact + cfg.standoff_gap_m;
     let half_size = cx.robot.half_size_m;
-    let aim = aim(cx, cfg, meet, target);
+    let (aim, room) = aim_with_room(cx, cfg, meet, target);
     let aim_angle = aim.y.atan2(aim.x);
+    // Only in their half: swept along our end wall, the ball would pass our goal.
+    let corner = meet.x > 0.0 && (cx.half_extent - meet.abs()).max_element() < cfg.corner_within_m;
+    if !room && corner && cfg.corner_spin_rad_s > 0.0 {
+        return Action::drive(spin_out(cx, cfg, pose, meet, target));
+    }
     let facing = Vec2::new(pose.heading.cos(), pose.heading.sin());
     let to_ball = meet - pose.position;
     let along = to_ball.dot(aim);
@@ -375,13 +433,29 @@ pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, dan
 /// through our half towards it (`lenient`: only faster than the danger speed), or stops in our
 /// half; one that goes into theirs, or leaves the ball in their half (a ball against a wall
 /// played along it), may (otherwise the robot keeps pushing the ball instead of kicking).
+///
+/// The kick as it may really go must not be a danger either: turned by
+/// [`ShootConfig::doubt_turn_rad`] either way, and off walls that give back only
+/// [`ShootConfig::doubt_restitution`] of the model's restitution (a ball kicked against a wall
+/// it is at leaves softer and flatter than the model says), its path must not end in our goal
+/// or roll back through our half.
 fn kick_allowed(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, lenient: bool) -> bool {
     let danger = if lenient { cfg.rollback_danger_m_s } else { 0.0 };
-    match kick_end(cx, cfg, ball, velocity, danger) {
+    let nominal = match kick_end(cx, cfg, ball, velocity, danger) {
         KickEnd::Theirs => true,
         KickEnd::Ours => false,
         KickEnd::Field(end) => end.x > 0.0,
+    };
+    if !nominal {
+        return false;
     }
+    let soft =
+        BallFilterConfig { wall_restitution: cx.ball.wall_restitution * cfg.doubt_restitution, ..*cx.ball };
+    let soft_cx = Context { ball: &soft, ..*cx };
+    let turned = |a: f32| Vec2::from_angle(a).rotate(velocity);
+    [(cx, turned(cfg.doubt_turn_rad)), (cx, turned(-cfg.doubt_turn_rad)), (&soft_cx, velocity)]
+        .into_iter()
+        .all(|(c, v)| kick_end(c, cfg, ball, v, danger) != KickEnd::Ours)
 }
 
 #[cfg(test)]
@@ -420,6 +494,69 @@ mod tests {
             // Not for a ball out in the open, nor one level with or past the target.
             assert_eq!(bank_shot(cx, Vec2::new(0.5, 0.2), goal), None);
             assert_eq!(bank_shot(cx, Vec2::new(1.36, 0.7), goal), None);
+        });
+    }
+
+    #[test]
+    fn a_kick_that_goes_in_only_if_it_goes_exactly_right_is_not_fired() {
+        with_context(|cx, cfg| {
+            // At the far post's inside from the middle: in by the model, but 4° wider it
+            // comes back off the end wall through our half.
+            let ball = Vec2::new(0.3, 0.0);
+            let post = Vec2::new(1.37, cx.field.half_goal() - cx.ball.radius_m - 0.005);
+            let v = (post - ball).normalize() * cx.robot.kick_speed_m_s;
+            assert_eq!(kick_end(cx, cfg, ball, v, 0.0), KickEnd::Theirs);
+            assert!(!kick_allowed(cx, cfg, ball, v, false));
+            let trusting = ShootConfig { doubt_turn_rad: 0.0, doubt_restitution: 1.0, ..*cfg };
+            assert!(kick_allowed(cx, &trusting, ball, v, false));
+            // Straight at the goal's middle it is fired.
+            assert!(kick_allowed(cx, cfg, ball, Vec2::X * cx.robot.kick_speed_m_s, false));
+        });
+    }
+
+    #[test]
+    fn a_ball_in_their_corner_is_swept_out_by_a_spin_and_one_in_ours_is_not() {
+        with_context(|cx, cfg| {
+            let goal = Vec2::new(1.37, 0.0);
+            let spin_at = |ball: Vec2, target: Vec2| {
+                let into = Vec2::new(ball.x.signum(), ball.y.signum()).normalize();
+                let room = cx.half_extent - Vec2::splat(cx.robot.radius_m() + cx.motion.wall_gap_m);
+                let place = (ball - into * (cx.contact_m() + cfg.corner_gap_m)).clamp(-room, room);
+                let heading = into.y.atan2(into.x);
+                let shot = Shot {
+                    pose: Pose { position: place, heading, reversing: false },
+                    heading_now: heading,
+                    turn_rate: 0.0,
+                    speed: 0.0,
+                    ball,
+                    meet: ball,
+                    target,
+                    pressed: false,
+                };
+                shoot(cx, cfg, &shot, heapless::Vec::new()).wheels
+            };
+            // In their corner by the +y wall: clockwise (the face sweeps it towards -y, the goal).
+            let w = spin_at(Vec2::new(1.33, 0.72), goal);
+            assert!(w.left > 1.0 && (w.left + w.right).abs() < 1e-6, "{w:?}");
+            // By the -y wall: anticlockwise.
+            let w = spin_at(Vec2::new(1.33, -0.72), goal);
+            assert!(w.right > 1.0 && (w.left + w.right).abs() < 1e-6, "{w:?}");
+            // In our own corner (a clear upfield): no spin, it could sweep the ball past our goal.
+            let w = spin_at(Vec2::new(-1.33, 0.72), Vec2::new(0.5, 0.0));
+            assert!((w.left + w.right).abs() > 1e-3 || w.left.abs() < 1.0, "{w:?}");
+        });
+    }
+
+    #[test]
+    fn a_robot_facing_along_a_wall_fits_closer_to_it_than_one_turned_diagonally() {
+        with_context(|cx, cfg| {
+            // 11 cm from the long wall (centre to wall): a shot along the wall has room (the
+            // body's half size plus the gaps), which a fixed margin of a diagonal body's reach
+            // refused.
+            let ball = Vec2::new(0.3, 0.65);
+            let target = Vec2::new(1.37, 0.65);
+            let a = aim(cx, cfg, ball, target);
+            assert!((a - Vec2::X).length() < 1e-3, "{a}");
         });
     }
 
