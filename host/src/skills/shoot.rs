@@ -14,7 +14,7 @@ use crate::{
         motion::{self, Facing, Goal, Pose},
     },
     filter::ball::{BallFilterConfig, BallState, roll},
-    geom::{Vec2, body_extent, wrap},
+    geom::{Vec2, wrap},
 };
 
 /// Configuration of [`shoot`]; lengths in m, angles in rad, speeds in m/s.
@@ -137,7 +137,9 @@ fn aim_with_room(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> (
     // Where a robot facing the aim fits, with room to spare.
     let has_room = |aim: Vec2| {
         let behind = ball - aim * standoff;
-        let body = body_extent(cx.robot, aim.y.atan2(aim.x)) + cx.motion.wall_gap_m + cfg.room_margin_m;
+        // The body's reach along x and y facing the unit vector `aim` (`geom::body_extent`).
+        let reach = cx.robot.half_size_m * (aim.x.abs() + aim.y.abs());
+        let body = reach + cx.motion.wall_gap_m + cfg.room_margin_m;
         let room = cx.half_extent - Vec2::splat(body);
         behind.x.abs() <= room.x && behind.y.abs() <= room.y
     };
@@ -434,11 +436,13 @@ pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, dan
 /// half; one that goes into theirs, or leaves the ball in their half (a ball against a wall
 /// played along it), may (otherwise the robot keeps pushing the ball instead of kicking).
 ///
-/// The kick as it may really go must not be a danger either: turned by
+/// An aimed shot (not `lenient`) as it may really go must not be a danger either: turned by
 /// [`ShootConfig::doubt_turn_rad`] either way, and off walls that give back only
 /// [`ShootConfig::doubt_restitution`] of the model's restitution (a ball kicked against a wall
 /// it is at leaves softer and flatter than the model says), its path must not end in our goal
-/// or roll back through our half.
+/// or roll back through our half. (A snap kick, `lenient`, is not doubted: it is taken under
+/// pressure, and it is tried at each of [`KICK_STRENGTHS`], so the doubts would cost its path
+/// many times a tick.)
 fn kick_allowed(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, lenient: bool) -> bool {
     let danger = if lenient { cfg.rollback_danger_m_s } else { 0.0 };
     let nominal = match kick_end(cx, cfg, ball, velocity, danger) {
@@ -446,8 +450,8 @@ fn kick_allowed(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, len
         KickEnd::Ours => false,
         KickEnd::Field(end) => end.x > 0.0,
     };
-    if !nominal {
-        return false;
+    if !nominal || lenient {
+        return nominal;
     }
     let soft =
         BallFilterConfig { wall_restitution: cx.ball.wall_restitution * cfg.doubt_restitution, ..*cx.ball };
