@@ -14,7 +14,12 @@ pub type Vec2 = glam::Vec2;
 /// How far `robot`'s square body reaches from its centre along the x axis (and along y) when it
 /// faces `heading` (rad): the half size square on, the corner's √2 times it at 45°, m.
 pub fn body_extent(robot: &RobotModel, heading: f32) -> f32 {
-    robot.half_size_m * (heading.cos().abs() + heading.sin().abs())
+    body_extent_facing(robot, Vec2::from_angle(heading))
+}
+
+/// [`body_extent`] for a robot facing along the unit vector `facing`, m.
+pub fn body_extent_facing(robot: &RobotModel, facing: Vec2) -> f32 {
+    robot.half_size_m * (facing.x.abs() + facing.y.abs())
 }
 
 /// The turn between the field frame and the brain's frame (we attack +x). The turn is by 0 or

@@ -14,7 +14,7 @@ use crate::{
         motion::{self, Facing, Goal, Pose},
     },
     filter::ball::{BallFilterConfig, BallState, roll},
-    geom::{Vec2, wrap},
+    geom::{Vec2, body_extent_facing, wrap},
 };
 
 /// Configuration of [`shoot`]; lengths in m, angles in rad, speeds in m/s.
@@ -137,9 +137,7 @@ fn aim_with_room(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> (
     // Where a robot facing the aim fits, with room to spare.
     let has_room = |aim: Vec2| {
         let behind = ball - aim * standoff;
-        // The body's reach along x and y facing the unit vector `aim` (`geom::body_extent`).
-        let reach = cx.robot.half_size_m * (aim.x.abs() + aim.y.abs());
-        let body = reach + cx.motion.wall_gap_m + cfg.room_margin_m;
+        let body = body_extent_facing(cx.robot, aim) + cx.motion.wall_gap_m + cfg.room_margin_m;
         let room = cx.half_extent - Vec2::splat(body);
         behind.x.abs() <= room.x && behind.y.abs() <= room.y
     };
@@ -166,9 +164,7 @@ fn aim_with_room(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> (
 /// facing the corner, the robot spins so that its face sweeps the ball out along the end wall
 /// towards `target` (section 4's robots play the ball off the walls).
 fn spin_out(cx: &Context, cfg: &ShootConfig, pose: Pose, ball: Vec2, target: Vec2) -> WheelSpeeds {
-    let into = Vec2::new(ball.x.signum(), ball.y.signum()).normalize();
-    let spin_room = cx.half_extent - Vec2::splat(cx.robot.radius_m() + cx.motion.wall_gap_m);
-    let place = (ball - into * (cx.contact_m() + cfg.corner_gap_m)).clamp(-spin_room, spin_room);
+    let (place, into) = spin_place(cx, cfg, ball);
     if (place - pose.position).length() > cfg.corner_arrive_m {
         let goal = Goal {
             target: place,
@@ -182,6 +178,14 @@ fn spin_out(cx: &Context, cfg: &ShootConfig, pose: Pose, ball: Vec2, target: Vec
     let sweep = into.perp_dot(target - ball).signum();
     let v = sweep * cfg.corner_spin_rad_s * cx.robot.half_track_m;
     WheelSpeeds { left: -v, right: v }
+}
+
+/// Where [`spin_out`] spins for a ball in a corner, and the direction into that corner: beside
+/// the ball on the field's side, as near as a turning body keeps off the walls.
+fn spin_place(cx: &Context, cfg: &ShootConfig, ball: Vec2) -> (Vec2, Vec2) {
+    let into = Vec2::new(ball.x.signum(), ball.y.signum()).normalize();
+    let room = cx.half_extent - Vec2::splat(cx.robot.radius_m() + cx.motion.wall_gap_m);
+    ((ball - into * (cx.contact_m() + cfg.corner_gap_m)).clamp(-room, room), into)
 }
 
 /// One shot's situation.
@@ -523,9 +527,7 @@ mod tests {
         with_context(|cx, cfg| {
             let goal = Vec2::new(1.37, 0.0);
             let spin_at = |ball: Vec2, target: Vec2| {
-                let into = Vec2::new(ball.x.signum(), ball.y.signum()).normalize();
-                let room = cx.half_extent - Vec2::splat(cx.robot.radius_m() + cx.motion.wall_gap_m);
-                let place = (ball - into * (cx.contact_m() + cfg.corner_gap_m)).clamp(-room, room);
+                let (place, into) = spin_place(cx, cfg, ball);
                 let heading = into.y.atan2(into.x);
                 let shot = Shot {
                     pose: Pose { position: place, heading, reversing: false },
