@@ -635,6 +635,21 @@ impl Brain {
             }
             t => t,
         };
+        // The teammates a kick must not hit: all but this robot and the one a shot is aimed at
+        // (a pass's receiver).
+        let aimed_at = match task {
+            Task::Shoot { target } => Some(target),
+            _ => None,
+        };
+        let mates: heapless::Vec<Vec2, MAX_ROBOTS> = self
+            .world
+            .ours
+            .iter()
+            .filter(|o| o.id != r.id)
+            .map(|o| o.position)
+            .filter(|&p| aimed_at.is_none_or(|t| (p - t).length() >= c.robot.radius_m()))
+            .take(MAX_ROBOTS)
+            .collect();
         let cx = Context {
             motion: &c.motion,
             robot: &c.robot,
@@ -643,6 +658,7 @@ impl Brain {
             command_latency_s: c.world.latency.command_latency_s as f32,
             field: &c.field,
             ball: &c.world.ball,
+            mates: &mates,
         };
         let skills = c.skills;
         let mut goto_state = None;

@@ -82,6 +82,9 @@ pub struct Context<'a> {
     pub field: &'a FieldGeometry,
     /// The ball's rolling model (the ball filter's: deceleration, wall restitution, radius).
     pub ball: &'a BallFilterConfig,
+    /// Teammates a kick must not hit (the robot itself and a pass's receiver left out), brain
+    /// frame, m: a ball kicked into a teammate near it comes straight back.
+    pub mates: &'a [Vec2],
 }
 
 impl Context<'_> {

@@ -46,6 +46,12 @@ pub struct ShootConfig {
     pub turn_in_place_lateral: f32,
     /// Coming from the wrong side, the ball is an obstacle this much beyond contact, m.
     pub ball_clearance_m: f32,
+    /// A robot coming from the wrong side within its corners' reach of the ball and this gap
+    /// (a turn there would sweep it with a corner, towards our goal as often as not) backs
+    /// straight off it (see [`back_off`]), m …
+    pub back_off_gap_m: f32,
+    /// … at this speed, m/s (0: off).
+    pub back_off_m_s: f32,
     /// The lined-up approach aims this far past the ball, m.
     pub follow_through_m: f32,
     /// The kicker pushes a ball within this distance of its face while its pulse lasts, m.
@@ -87,6 +93,9 @@ pub struct ShootConfig {
     pub corner_gap_m: f32,
     /// … and the robot spins once within this distance of it, m.
     pub corner_arrive_m: f32,
+    /// A kick's path is stopped by a teammate ([`Context::mates`]) it passes within the
+    /// teammate's reach (half diagonal) plus the ball's radius plus this, m (teammates move).
+    pub mate_margin_m: f32,
 }
 
 impl Default for ShootConfig {
@@ -102,6 +111,8 @@ impl Default for ShootConfig {
             turn_in_place_depth_m: 0.03,
             turn_in_place_lateral: 0.4,
             ball_clearance_m: 0.03,
+            back_off_gap_m: 0.03,
+            back_off_m_s: 0.3,
             follow_through_m: 0.3,
             kicker_reach_m: 0.005,
             kick_horizon_s: 3.0,
@@ -119,6 +130,7 @@ impl Default for ShootConfig {
             corner_spin_rad_s: 23.0,
             corner_gap_m: 0.0,
             corner_arrive_m: 0.04,
+            mate_margin_m: 0.02,
         }
     }
 }
@@ -325,6 +337,9 @@ fn steer(
         // corner's reach off (a robot turning beside it would sweep it with a corner). (A full
         // list has no room for it: the robot then goes straight for the place behind it.)
         if along < standoff {
+            if let Some(wheels) = back_off(cx, cfg, pose, ball) {
+                return Action::drive(wheels);
+            }
             let _ = obstacles.push(Obstacle {
                 centre: ball,
                 radius: cx.robot.radius_m() + cx.ball_radius_m + cfg.ball_clearance_m,
@@ -363,6 +378,22 @@ fn steer(
     let leaving = Vec2::new(at_kick.cos(), at_kick.sin()) * (cx.robot.kick_speed_m_s + speed);
     let kick = (on_kicker && steady && kick_allowed(cx, cfg, ball, leaving, false)).then_some(1.0);
     Action { wheels: cx.drive(pose, &goal, &[]), kick }
+}
+
+/// A robot upfield of the ball (the ball between it and our goal) and nearer it than a
+/// corner's reach and [`ShootConfig::back_off_gap_m`], where a turn could sweep it with a
+/// corner towards our goal: wheels that take it straight off along its heading,
+/// forwards or backwards, whichever leaves the ball, at [`ShootConfig::back_off_m_s`] and
+/// without turning. `None` when it is clear of the ball.
+pub fn back_off(cx: &Context, cfg: &ShootConfig, pose: Pose, ball: Vec2) -> Option<WheelSpeeds> {
+    let to_ball = ball - pose.position;
+    let reach = cx.robot.radius_m() + cx.ball_radius_m + cfg.back_off_gap_m;
+    if cfg.back_off_m_s <= 0.0 || to_ball.x >= 0.0 || to_ball.length_squared() >= reach * reach {
+        return None;
+    }
+    let facing = Vec2::new(pose.heading.cos(), pose.heading.sin());
+    let v = -cfg.back_off_m_s.copysign(facing.dot(to_ball));
+    Some(WheelSpeeds { left: v, right: v })
 }
 
 /// Bank shots are played by balls this near a long wall (centre to the wall's line), m.
@@ -406,7 +437,10 @@ pub enum KickEnd {
 }
 
 /// The path of a ball at `ball` leaving at `velocity` (m/s), by the ball filter's rolling model
-/// with its wall bounces, to where it ends within the horizon.
+/// with its wall bounces, to where it ends within the horizon: a teammate in the way
+/// ([`Context::mates`]) ends it where it would meet them (a ball kicked into a robot comes back
+/// off it: in our half that is a danger, as a clear into a teammate was, straight back at our
+/// goal).
 ///
 /// A ball coming back through our half counts as [`KickEnd::Ours`] when faster than
 /// `danger_m_s` there (0: always).
@@ -414,8 +448,12 @@ pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, dan
     const STEP_S: f64 = 0.02;
     let mut s = BallState { position: ball, velocity, spin: 0.0, t: 0.0 };
     let steps = (f64::from(cfg.kick_horizon_s) / STEP_S).ceil() as u32;
+    let reach = cx.robot.radius_m() + cx.ball_radius_m + cfg.mate_margin_m;
     for _ in 0..steps {
         s = roll(cx.ball, cx.field, s, s.t + STEP_S);
+        if cx.mates.iter().any(|&m| (m - s.position).length_squared() < reach * reach) {
+            return KickEnd::Field(s.position);
+        }
         match cx.field.goal_side(s.position.x, s.position.y) {
             Some(side) if side > 0.0 => return KickEnd::Theirs,
             Some(_) => return KickEnd::Ours,
@@ -485,6 +523,7 @@ mod tests {
             command_latency_s: 0.013,
             field: &field,
             ball: &c.world.ball,
+            mates: &[],
         };
         f(&cx, &c.skills.shoot)
     }
@@ -596,6 +635,58 @@ mod tests {
             let pose =
                 Pose { position: ball - up * cx.contact_m(), heading: up.y.atan2(up.x), reversing: false };
             assert!(snap_kick(cx, cfg, pose, 0.0, ball).is_some());
+        });
+    }
+
+    #[test]
+    fn a_kick_into_a_teammate_in_our_half_is_not_fired() {
+        with_context(|cx, cfg| {
+            // A kick from by our goal, straight upfield at full strength: allowed alone.
+            let ball = Vec2::new(-0.8, -0.1);
+            let up = Vec2::new(1.0, 0.05).normalize();
+            let v = up * cx.robot.kick_speed_m_s;
+            assert!(kick_allowed(cx, cfg, ball, v, false));
+            assert!(kick_allowed(cx, cfg, ball, v, true));
+            // A teammate 0.5 m on in its path, still in our half (a clear into one came straight
+            // back into our goal): refused, aimed or snapped; one a robot's reach off the path
+            // does not stop it.
+            let mate = ball + up * 0.5;
+            let mates = [mate];
+            let with_mate = Context { mates: &mates, ..*cx };
+            assert!(matches!(kick_end(&with_mate, cfg, ball, v, 0.0), KickEnd::Field(p) if p.x < 0.0));
+            assert!(!kick_allowed(&with_mate, cfg, ball, v, false));
+            assert!(!kick_allowed(&with_mate, cfg, ball, v, true));
+            let aside =
+                [mate + up.perp() * (cx.robot.radius_m() + cx.ball_radius_m + cfg.mate_margin_m + 0.05)];
+            assert!(kick_allowed(&Context { mates: &aside, ..*cx }, cfg, ball, v, false));
+            // A teammate in their half in the path: the ball stops by it there, which is allowed.
+            let far = [Vec2::new(0.6, 0.0)];
+            let shot = Vec2::new(3.0, 0.0);
+            assert!(kick_allowed(&Context { mates: &far, ..*cx }, cfg, Vec2::new(0.2, 0.0), shot, false));
+        });
+    }
+
+    #[test]
+    fn a_robot_by_the_ball_on_its_upfield_side_backs_straight_off_it() {
+        with_context(|cx, cfg| {
+            let ball = Vec2::new(-1.1, -0.09);
+            // Upfield of the ball with it by its front corner (a turn there swept one into our
+            // goal): both wheels the same (no turn), backwards, away from the ball.
+            let pose =
+                Pose { position: Vec2::new(-1.04, 0.0), heading: -150f32.to_radians(), reversing: false };
+            let w = back_off(cx, cfg, pose, ball).expect("backs off");
+            assert_eq!(w.left, w.right);
+            assert!(w.left < 0.0, "{w:?}");
+            // Facing away from it, forwards.
+            let away = Pose { heading: 30f32.to_radians(), ..pose };
+            let w = back_off(cx, cfg, away, ball).expect("backs off");
+            assert!(w.left == w.right && w.left > 0.0, "{w:?}");
+            // Clear of its corners' reach, or on the ball's goal side (a sweep sends it
+            // upfield), it does not.
+            let clear = Pose { position: ball + Vec2::new(0.2, 0.0), ..pose };
+            assert_eq!(back_off(cx, cfg, clear, ball), None);
+            let goal_side = Pose { position: ball + Vec2::new(-0.06, 0.09), ..pose };
+            assert_eq!(back_off(cx, cfg, goal_side, ball), None);
         });
     }
 }
