@@ -173,6 +173,16 @@ pub fn bisector_point(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) 
         // bisector nearest the goal's centre.
         b + u * (-bq).max(0.0)
     };
+    if at.x < floor {
+        // The arc dips behind the goalie's line towards the posts: from a sharp angle the
+        // goalie stands where the bisector meets its line (moved straight out to the line, the
+        // arc's point left the near post open to a ball pushed along the goal line), or, for
+        // a ball already level with the line, at the ball's post.
+        if b.x > floor && u.x < -1e-3 {
+            return clamp(b + u * ((floor - b.x) / u.x));
+        }
+        return clamp(Vec2::new(floor, b.y));
+    }
     clamp(at)
 }
 
@@ -256,6 +266,24 @@ mod tests {
             let (a, b) = (to(Vec2::new(-hx, 0.25)).angle_to(g), g.angle_to(to(Vec2::new(-hx, -0.25))));
             assert!((a - b).abs() < 0.02, "{a} {b}");
         });
+    }
+
+    #[test]
+    fn from_a_sharp_angle_the_goalie_leaves_no_gap_at_the_near_post() {
+        let cfg = GoalkeeperConfig::default();
+        let hg = crate::geom::FieldGeometry::ROBOCUP99.half_goal();
+        let half = crate::geom::RobotModel::CMUNITED99.half_size_m;
+        // Balls by the end wall beside our goal (a chaser pushes them along it into the mouth),
+        // either side: between the goalie and the near post there is no room for the ball (the
+        // arc's point moved out to the line left 5 cm there, and balls went in through it).
+        for (x, y) in [(-1.25, -0.35), (-1.2, 0.4), (-1.3, -0.3), (-1.33, 0.5)] {
+            scene_with(Vec2::new(x, y), Vec2::ZERO, |s| {
+                let p = bisector_point(&cfg, s, &[]);
+                let gap = hg - (p.y.abs() + half);
+                assert!(p.y * y > 0.0 && gap < 2.0 * s.ball_radius_m, "ball ({x}, {y}): {p}, gap {gap}");
+                assert!((p.x - line_x_default(&cfg)).abs() < 1e-4, "on its line: {p}");
+            });
+        }
     }
 
     #[test]
