@@ -28,6 +28,9 @@ pub struct DefenderConfig {
     /// Annoying stands this far from the ball towards the opponent nearest it, beyond contact,
     /// m.
     pub annoy_gap_m: f32,
+    /// A ball nearer our goal line than this is the goalie's: the defender blocks instead of
+    /// annoying there (at the ball in our goal mouth, defenders pushed it over the line), m.
+    pub annoy_beyond_m: f32,
 }
 
 impl Default for DefenderConfig {
@@ -40,6 +43,7 @@ impl Default for DefenderConfig {
             clear_look_m: 0.8,
             clear_zone_x: -0.1,
             annoy_gap_m: 0.06,
+            annoy_beyond_m: 0.3,
         }
     }
 }
@@ -143,8 +147,9 @@ pub fn defend(
         }
     }
     // The ball is nearer our goal than the defender: the first defender annoys the opponent
-    // nearest to it; more defenders keep blocking (two annoying would stand on one spot).
-    if index > 0 {
+    // nearest to it; more defenders keep blocking (two annoying would stand on one spot), and
+    // all of them block a ball by our goal line, which is the goalie's.
+    if index > 0 || ball.x < -scene.field.half_length() + cfg.annoy_beyond_m {
         return Defending::Block { at: block_point(cfg, scene, index, count) };
     }
     let nearest =
@@ -188,6 +193,13 @@ mod tests {
                 }
                 d => panic!("{d:?}"),
             }
+        });
+        // The same by our goal line, in the goalie's mouth: the defender blocks and keeps off
+        // (at the ball there, defenders pushed it over the line).
+        let opp = [Vec2::new(-1.2, 0.25)];
+        scene_full(Vec2::new(-1.3, 0.1), Vec2::ZERO, &opp, |s| {
+            let d = defend(&cfg, s, 9, Vec2::new(-1.0, 0.0), 0, 1);
+            assert!(matches!(d, Defending::Block { .. }), "{d:?}");
         });
     }
 
