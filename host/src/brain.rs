@@ -620,24 +620,9 @@ impl Brain {
         let contest = !report && matches!(slot.task, Task::Shoot { .. });
         let mut obstacles = self.obstacles(r.id, contest);
         let ball = self.play_ball();
-        // A cover is a goto that keeps off the ball from its upfield side (never pushing it
-        // towards our goal).
-        let task = match slot.task {
-            Task::Cover { target, heading } => {
-                if let Some(b) = ball
-                    && r.position.x > b.x
-                {
-                    // Kept a corner's reach off: turning on the spot beside it never sweeps it.
-                    let radius = c.robot.radius_m() + c.world.ball.radius_m + c.skills.shoot.ball_clearance_m;
-                    let _ = obstacles.push(Obstacle { centre: b, radius, slow_near: false });
-                }
-                Task::Goto { target, heading }
-            }
-            t => t,
-        };
         // The teammates a kick must not hit: all but this robot and the one a shot is aimed at
         // (a pass's receiver).
-        let aimed_at = match task {
+        let aimed_at = match slot.task {
             Task::Shoot { target } => Some(target),
             _ => None,
         };
@@ -659,6 +644,20 @@ impl Brain {
             field: &c.field,
             ball: &c.world.ball,
             mates: &mates,
+        };
+        // A cover is a goto that keeps off the ball from its upfield side (never pushing it
+        // towards our goal).
+        let task = match slot.task {
+            Task::Cover { target, heading } => {
+                if let Some(b) = ball
+                    && r.position.x > b.x
+                {
+                    // Kept a corner's reach off: turning on the spot beside it never sweeps it.
+                    let _ = obstacles.push(skills::shoot::ball_obstacle(&cx, &c.skills.shoot, b));
+                }
+                Task::Goto { target, heading }
+            }
+            t => t,
         };
         let skills = c.skills;
         let mut goto_state = None;

@@ -77,7 +77,7 @@ pub fn goto(
     if holding && off <= cfg.hold_distance_m && turned <= cfg.hold_heading_rad {
         return (Action::STILL, true);
     }
-    let clear = cx.robot.radius_m() + cx.ball_radius_m + cfg.final_ball_gap_m;
+    let clear = cx.corner_reach_m() + cfg.final_ball_gap_m;
     let final_stage = settle && ball.is_none_or(|b| (b - pose.position).length() > clear);
     let goal =
         Goal { target, heading: Some(heading), arrive_in_s: None, facing: Facing::Either, final_stage };

@@ -97,6 +97,12 @@ impl Context<'_> {
     pub fn contact_m(&self) -> f32 {
         self.robot.half_size_m + self.ball_radius_m
     }
+
+    /// Centre distance within which a robot's corners (its half diagonal), at any heading, can
+    /// meet the ball, m: a robot turning nearer than this sweeps it.
+    pub fn corner_reach_m(&self) -> f32 {
+        self.robot.radius_m() + self.ball_radius_m
+    }
 }
 
 /// What a skill decides for one robot this tick.

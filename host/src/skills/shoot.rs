@@ -44,13 +44,12 @@ pub struct ShootConfig {
     /// the line it would go for the place behind the ball, which turns it off the aim again,
     /// and it did that over and over by balls at a wall).
     pub turn_in_place_lateral: f32,
-    /// Coming from the wrong side, the ball is an obstacle this much beyond contact, m.
+    /// Coming from the wrong side, the ball is an obstacle this much beyond a corner's reach
+    /// (see [`ball_obstacle`]), m.
     pub ball_clearance_m: f32,
-    /// A robot coming from the wrong side within its corners' reach of the ball and this gap
-    /// (a turn there would sweep it with a corner, towards our goal as often as not) backs
-    /// straight off it (see [`back_off`]), m …
-    pub back_off_gap_m: f32,
-    /// … at this speed, m/s (0: off).
+    /// A robot already inside that obstacle on the ball's upfield side backs straight off it at
+    /// this speed (a turn there would sweep it with a corner, towards our goal as often as not;
+    /// see [`back_off`]), m/s (0: off).
     pub back_off_m_s: f32,
     /// The lined-up approach aims this far past the ball, m.
     pub follow_through_m: f32,
@@ -111,7 +110,6 @@ impl Default for ShootConfig {
             turn_in_place_depth_m: 0.03,
             turn_in_place_lateral: 0.4,
             ball_clearance_m: 0.03,
-            back_off_gap_m: 0.03,
             back_off_m_s: 0.3,
             follow_through_m: 0.3,
             kicker_reach_m: 0.005,
@@ -340,11 +338,7 @@ fn steer(
             if let Some(wheels) = back_off(cx, cfg, pose, ball) {
                 return Action::drive(wheels);
             }
-            let _ = obstacles.push(Obstacle {
-                centre: ball,
-                radius: cx.robot.radius_m() + cx.ball_radius_m + cfg.ball_clearance_m,
-                slow_near: false,
-            });
+            let _ = obstacles.push(ball_obstacle(cx, cfg, ball));
         }
         let goal = Goal {
             target: meet - aim * standoff,
@@ -380,14 +374,21 @@ fn steer(
     Action { wheels: cx.drive(pose, &goal, &[]), kick }
 }
 
-/// A robot upfield of the ball (the ball between it and our goal) and nearer it than a
-/// corner's reach and [`ShootConfig::back_off_gap_m`], where a turn could sweep it with a
-/// corner towards our goal: wheels that take it straight off along its heading,
-/// forwards or backwards, whichever leaves the ball, at [`ShootConfig::back_off_m_s`] and
-/// without turning. `None` when it is clear of the ball.
+/// The ball as an obstacle to go round, for a robot on its wrong side: kept a corner's reach
+/// and [`ShootConfig::ball_clearance_m`] off (a robot turning beside it would sweep it with a
+/// corner).
+pub fn ball_obstacle(cx: &Context, cfg: &ShootConfig, ball: Vec2) -> Obstacle {
+    Obstacle { centre: ball, radius: cx.corner_reach_m() + cfg.ball_clearance_m, slow_near: false }
+}
+
+/// A robot upfield of the ball (the ball between it and our goal) already inside
+/// [`ball_obstacle`], where a turn could sweep it with a corner towards our goal: wheels that
+/// take it straight off along its heading, forwards or backwards, whichever leaves the ball, at
+/// [`ShootConfig::back_off_m_s`] and without turning (avoidance would turn it out of the
+/// obstacle). `None` when it is clear of the ball.
 pub fn back_off(cx: &Context, cfg: &ShootConfig, pose: Pose, ball: Vec2) -> Option<WheelSpeeds> {
     let to_ball = ball - pose.position;
-    let reach = cx.robot.radius_m() + cx.ball_radius_m + cfg.back_off_gap_m;
+    let reach = ball_obstacle(cx, cfg, ball).radius;
     if cfg.back_off_m_s <= 0.0 || to_ball.x >= 0.0 || to_ball.length_squared() >= reach * reach {
         return None;
     }
@@ -448,7 +449,8 @@ pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, dan
     const STEP_S: f64 = 0.02;
     let mut s = BallState { position: ball, velocity, spin: 0.0, t: 0.0 };
     let steps = (f64::from(cfg.kick_horizon_s) / STEP_S).ceil() as u32;
-    let reach = cx.robot.radius_m() + cx.ball_radius_m + cfg.mate_margin_m;
+    // A teammate is a body of our model: its corners' reach is ours.
+    let reach = cx.corner_reach_m() + cfg.mate_margin_m;
     for _ in 0..steps {
         s = roll(cx.ball, cx.field, s, s.t + STEP_S);
         if cx.mates.iter().any(|&m| (m - s.position).length_squared() < reach * reach) {
@@ -656,8 +658,7 @@ mod tests {
             assert!(matches!(kick_end(&with_mate, cfg, ball, v, 0.0), KickEnd::Field(p) if p.x < 0.0));
             assert!(!kick_allowed(&with_mate, cfg, ball, v, false));
             assert!(!kick_allowed(&with_mate, cfg, ball, v, true));
-            let aside =
-                [mate + up.perp() * (cx.robot.radius_m() + cx.ball_radius_m + cfg.mate_margin_m + 0.05)];
+            let aside = [mate + up.perp() * (cx.corner_reach_m() + cfg.mate_margin_m + 0.05)];
             assert!(kick_allowed(&Context { mates: &aside, ..*cx }, cfg, ball, v, false));
             // A teammate in their half in the path: the ball stops by it there, which is allowed.
             let far = [Vec2::new(0.6, 0.0)];

@@ -148,8 +148,9 @@ pub fn bisector_point(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) 
     let floor = line_x(cfg, scene);
     let clamp =
         |p: Vec2| Vec2::new(p.x.max(floor), p.y.clamp(-scene.field.half_goal(), scene.field.half_goal()));
-    if b.x <= -hx + 1e-3 {
-        // A ball on or behind our goal line: stand in front of it on the line.
+    if b.x <= floor {
+        // A ball level with the goalie's line or behind it: stand beside it on the line (for
+        // one beside the goal, at its post).
         return clamp(Vec2::new(floor, b.y));
     }
     let hg = scene.field.half_goal();
@@ -173,15 +174,11 @@ pub fn bisector_point(cfg: &GoalkeeperConfig, scene: &Scene, blockers: &[Vec2]) 
         // bisector nearest the goal's centre.
         b + u * (-bq).max(0.0)
     };
-    if at.x < floor {
+    if at.x < floor && u.x < -1e-3 {
         // The arc dips behind the goalie's line towards the posts: from a sharp angle the
         // goalie stands where the bisector meets its line (moved straight out to the line, the
-        // arc's point left the near post open to a ball pushed along the goal line), or, for
-        // a ball already level with the line, at the ball's post.
-        if b.x > floor && u.x < -1e-3 {
-            return clamp(b + u * ((floor - b.x) / u.x));
-        }
-        return clamp(Vec2::new(floor, b.y));
+        // arc's point left the near post open to a ball pushed along the goal line).
+        return clamp(b + u * ((floor - b.x) / u.x));
     }
     clamp(at)
 }
