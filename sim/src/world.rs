@@ -466,13 +466,18 @@ impl Sim {
         high
     }
 
-    /// Whether two colliders really touch: their shapes within [`TOUCH_DISTANCE_M`] of each
-    /// other now. Rapier's contact pair says only that they are near (its speculative contacts
-    /// start at [`PREDICTION_DISTANCE_M`], and a recycled contact keeps the distance it was made
-    /// at), so the distance is measured from the shapes.
+    /// Whether two colliders touched in the last step: the solver pushed them apart during it,
+    /// or their shapes are within [`TOUCH_DISTANCE_M`] of each other now. Rapier's contact pair
+    /// says only that they are near (its speculative contacts start at
+    /// [`PREDICTION_DISTANCE_M`], and a recycled contact keeps the distance it was made at), so
+    /// the distance is measured from the shapes; the impulse catches a fast ball that meets a
+    /// robot and is gone again within one step, which the distance at the step's end misses.
     fn touching(&self, a: ColliderHandle, b: ColliderHandle) -> bool {
-        if !self.world.contact_pair(a, b).is_some_and(|p| p.has_any_active_contact()) {
+        let Some(pair) = self.world.contact_pair(a, b).filter(|p| p.has_any_active_contact()) else {
             return false;
+        };
+        if pair.total_impulse_magnitude() > 0.0 {
+            return true;
         }
         let (ca, cb) = (&self.world.colliders[a], &self.world.colliders[b]);
         rapier2d::parry::query::distance(ca.position(), ca.shape(), cb.position(), cb.shape())

@@ -167,3 +167,39 @@ fn the_end_wall_is_smooth_up_to_the_post() {
         }
     }
 }
+
+#[test]
+fn a_fast_ball_that_glances_a_robot_within_one_step_touches_it() {
+    // At 2-4 m/s a ball moves 8-17 mm a step: one that meets a robot's face or corner and is
+    // gone again within the step is as much a touch as a slow one (the last touch decides
+    // whose goal it is).
+    let c = config();
+    let (mut deflected, mut missed) = (0, Vec::new());
+    for speed in [2.0f32, 3.0, 4.0] {
+        for k in 0..=40 {
+            let y = -0.12 + 0.006 * k as f32;
+            for heading in [0.0f32, 0.3, core::f32::consts::FRAC_PI_4] {
+                let setup = Setup {
+                    ball_xy: (-0.4, y),
+                    ball_velocity: (speed, 0.0),
+                    robots: vec![robot(TeamColor::Yellow, 0, 0.0, 0.0, heading)],
+                };
+                let mut sim = Sim::new(c, &setup);
+                let (mut touched, mut hit) = (false, false);
+                // Until the ball is past the robot or back, before any wall.
+                while sim.time() < 0.5 && (-0.45..0.3).contains(&sim.ball().x) {
+                    sim.step();
+                    touched |= touches(&sim.take_events()) > 0;
+                    let b = sim.ball();
+                    hit |= b.vy.abs() > 0.02 || b.vx < 0.5 * speed;
+                }
+                deflected += usize::from(hit);
+                if hit && !touched {
+                    missed.push((speed, y, heading));
+                }
+            }
+        }
+    }
+    assert!(deflected > 100, "only {deflected} balls met the robot: the layout is wrong");
+    assert!(missed.is_empty(), "{} of {deflected} deflections raised no touch: {missed:?}", missed.len());
+}
