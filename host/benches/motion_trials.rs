@@ -4,7 +4,7 @@
 //! place. On the simulator with its default noise and latency and the firmware in the loop.
 //!
 //! `cargo bench -p host --bench motion_trials` (`TRIALS_SCALE=0.2` for a fifth of the trials;
-//! `FAMILIES=goto,obstacles,intercept,shoot,keeper` for some of them; `SEED_OFFSET=100000` for seeds
+//! `FAMILIES=goto,obstacles,intercept,shoot,keeper,goal_line` for some of them; `SEED_OFFSET=100000` for seeds
 //! of one's own, to tune on; `BRAIN_CONFIG=FILE.toml` for a brain configured as `--config` does).
 //! Shoot trial k has seed `SEED_OFFSET + 30000 + k`.
 
@@ -40,8 +40,8 @@ fn main() {
         std::process::exit(2);
     });
     let (n, brain) = (|k: u64| env.count(k), env.brain);
-    let families =
-        std::env::var("FAMILIES").unwrap_or_else(|_| "goto,obstacles,intercept,shoot,keeper".into());
+    let families = std::env::var("FAMILIES")
+        .unwrap_or_else(|_| "goto,obstacles,intercept,shoot,keeper,goal_line".into());
     let wanted = |f: &str| families.split(',').any(|w| w.trim() == f);
     // Tuning runs use other seeds (`SEED_OFFSET=100000`, say), so that what is reported here
     // is not what was tuned on.
@@ -129,6 +129,17 @@ fn main() {
                 pct(i, n(300) as usize)
             );
         }
+    }
+
+    if wanted("goal_line") {
+        use host::simulation::trials::Keeper;
+        let saved = |who| (0..n(300)).filter(|&k| trials::goal_line(o + 60_000 + k, brain, who)).count();
+        let (g, i) = (saved(Keeper::Goalkeeper), saved(Keeper::Interceptor));
+        println!(
+            "goal line, balls rolling along our goal line into the mouth at 0.3-1.5 m/s: the goalkeeper keeps out {} (target 95 %); a robot that only intercepts {}",
+            pct(g, n(300) as usize),
+            pct(i, n(300) as usize)
+        );
     }
 
     if wanted("shoot") {

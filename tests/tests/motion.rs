@@ -6,7 +6,10 @@
 
 use host::{
     BrainConfig,
-    simulation::{Event, trials},
+    simulation::{
+        Event,
+        trials::{self, Keeper},
+    },
 };
 use sim::Scenario;
 
@@ -57,6 +60,17 @@ fn shoot_scores_into_an_open_goal_and_never_into_ours() {
     let goals = shots.iter().filter(|s| s.goal_s.is_some()).count();
     assert!(goals as f64 >= 0.8 * n as f64, "goals {goals}/{n}");
     assert!(shots.iter().all(|s| !s.own_goal), "an own goal: {shots:?}");
+}
+
+#[test]
+fn the_goalkeeper_keeps_out_balls_rolling_along_our_goal_line() {
+    // Each ball comes along the end wall from beside a post (the scrambles at our goal line);
+    // a goalie that covers it from upfield swerves round it, turns a corner into its way and
+    // deflects it in (33 of the first 40 kept out so).
+    let n = 40;
+    let kept =
+        (0..n).filter(|&k| trials::goal_line(60_000 + k, BrainConfig::default(), Keeper::Goalkeeper)).count();
+    assert!(kept >= 38, "kept out {kept}/{n}");
 }
 
 #[test]

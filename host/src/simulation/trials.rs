@@ -468,12 +468,42 @@ pub fn keeper(seed: u64, brain: BrainConfig, who: Keeper, from_x: (f32, f32), sp
         ball_velocity: (velocity.x, velocity.y),
         robots: vec![robot_setup(TeamColor::Yellow, 0, start)],
     };
+    saved_by(config, &setup, brain, who)
+}
+
+/// A ball rolling along our goal line into the mouth: from against the end wall beside a post
+/// (0.03-0.30 m outside it), at 0.3-1.5 m/s towards the goal's centre, pressed to the wall or
+/// leaving it at up to 10°; our keeper, the only robot, on its line anywhere across the goal,
+/// heading along it within 10°. The scrambles at our goal line, where a goalie's corner turned
+/// into the ball's way deflects it in. Saved: no goal within 4 s. Returns whether it was saved.
+pub fn goal_line(seed: u64, brain: BrainConfig, who: Keeper) -> bool {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let config = SimConfig { seed, ..SimConfig::default() };
+    let (field, robot) = (config.field, config.robot.model);
+    let (hx, hg, r) = (field.half_length(), field.half_goal(), config.ball.radius);
+    let side: f32 = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+    let ball = Vec2::new(-hx + r + 0.001, side * (hg + rng.random_range(0.03..0.30)));
+    let angle = rng.random_range(0.0..10f32).to_radians();
+    let speed = rng.random_range(0.3..1.5f32);
+    let velocity = Vec2::new(angle.sin(), -side * angle.cos()) * speed;
+    let heading = core::f32::consts::FRAC_PI_2 + rng.random_range(-10.0..10f32).to_radians();
+    let start = (Vec2::new(-hx + robot.half_size_m + 0.01, rng.random_range(-hg..hg)), heading);
+    let setup = Setup {
+        ball_xy: (ball.x, ball.y),
+        ball_velocity: (velocity.x, velocity.y),
+        robots: vec![robot_setup(TeamColor::Yellow, 0, start)],
+    };
+    saved_by(config, &setup, brain, who)
+}
+
+/// Plays `setup` with `who` keeping our goal (−x) for 4 s: whether no goal was scored.
+fn saved_by(config: SimConfig, setup: &Setup, brain: BrainConfig, who: Keeper) -> bool {
     let mut brain = brain;
     brain.strategy.variant = match who {
         Keeper::Goalkeeper => crate::strategy::Variant::Full,
         Keeper::Interceptor => crate::strategy::Variant::None,
     };
-    let mut lp = SimLoop::new(config, &setup, brain);
+    let mut lp = SimLoop::new(config, setup, brain);
     match who {
         Keeper::Goalkeeper => {
             let _ = lp.brain.set_role(0, crate::strategy::roles::Role::Goalkeeper);

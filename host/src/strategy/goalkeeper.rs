@@ -5,9 +5,9 @@
 //! leaves the least of the goal open; teammates between the ball and the goal (the defenders)
 //! shadow part of it, and the goalie bisects the widest part they leave open (section 4: the
 //! goalkeeper and the defenders cover different angles). A slow ball in our box it clears, away
-//! from our goal; a ball already behind its line, in the goal mouth, it blocks on the line at
-//! the ball (it cannot get behind it, and keeping off it would leave its
-//! way in open). It holds still, as a wall, by a ball pinned between it and an opponent, and by
+//! from our goal; a ball already behind its line it blocks on the line at the ball, or at the
+//! post for one beside the goal on its way in along the end wall (it cannot get behind it, and
+//! keeping off it would leave its way in open). It holds still, as a wall, by a ball pinned between it and an opponent, and by
 //! a ball behind its line within its corners' reach when it is not heading along the line:
 //! turning there sweeps the ball in, or lets it squeeze past (the scrums at our goal line).
 
@@ -204,18 +204,19 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, heading: f32, block
     {
         return Keeping::Save { entry };
     }
-    // A ball behind the goalie's line, in the mouth: blocked on the line where it is (as a
-    // cover the goalie would keep a corner's reach off it and leave its way in open). Not a
+    // A ball behind the goalie's line: blocked on the line where it is, or at the post for one
+    // beside the goal on its way in along the end wall (as a cover the goalie would keep a
+    // corner's reach off it, swerve round it upfield, and turn a corner into its way in). Not a
     // ball in front of the line, however near: a goalie coming from upfield would drive
     // through it to the line.
-    let hg = scene.field.half_goal();
-    if scene.ball.x < x && scene.ball.y.abs() < hg + cfg.post_margin_m {
+    if scene.ball.x < x {
         // Within its corners' reach and not heading along the line, the goalie cannot drive
         // along it without turning, and a turn sweeps the ball in: it holds still.
         let reach = scene.robot.radius_m() + scene.ball_radius_m + cfg.pinned_gap_m;
         if (scene.ball - me).length() < reach && heading.sin().abs() < cfg.along_line_deg.to_radians().cos() {
             return Keeping::Hold;
         }
+        let hg = scene.field.half_goal();
         return Keeping::Save { entry: Vec2::new(x, scene.ball.y.clamp(-hg, hg)) };
     }
     if clearable && (scene.ball - me).length() < cfg.engage_m && me.x < scene.ball.x {
@@ -324,10 +325,16 @@ mod tests {
     }
 
     #[test]
-    fn a_ball_behind_the_goalies_line_in_the_mouth_is_blocked_on_the_line() {
+    fn a_ball_behind_the_goalies_line_is_blocked_on_the_line() {
         let cfg = GoalkeeperConfig::default();
         let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
-        for (y, v) in [(-0.2f32, Vec2::ZERO), (0.1, Vec2::new(-0.2, 0.1)), (0.27, Vec2::ZERO)] {
+        // In the mouth, and beside it on its way in along the end wall: blocked at the post,
+        // not covered (a cover keeps off the ball from upfield, and the goalie swerving round
+        // it turned a corner into its way).
+        let beside = [(0.35, Vec2::ZERO), (-0.45, Vec2::new(0.0, 0.8))];
+        for (y, v) in
+            [(-0.2f32, Vec2::ZERO), (0.1, Vec2::new(-0.2, 0.1)), (0.27, Vec2::ZERO)].into_iter().chain(beside)
+        {
             scene_with(Vec2::new(-hx + 0.03, y), v, |s| {
                 match keep(&cfg, s, Vec2::new(-1.28, 0.0), ALONG, &[]) {
                     Keeping::Save { entry } => {
@@ -344,10 +351,6 @@ mod tests {
         scene_with(Vec2::new(near, 0.1), Vec2::ZERO, |s| {
             assert!(s.ball.x > line_x(&cfg, s), "in front of the line");
             assert!(!matches!(keep(&cfg, s, Vec2::new(-1.0, 0.05), ALONG, &[]), Keeping::Save { .. }))
-        });
-        // Outside the mouth (beyond the post margin) it is not.
-        scene_with(Vec2::new(-hx + 0.03, 0.35), Vec2::ZERO, |s| {
-            assert!(!matches!(keep(&cfg, s, Vec2::new(-1.28, 0.0), ALONG, &[]), Keeping::Save { .. }))
         });
     }
 
