@@ -7,7 +7,8 @@
 //!
 //! `cargo bench -p host --bench ball_trials` (`TRIALS_SCALE=0.2` for a fifth of the runs;
 //! `SEED_OFFSET=100000` for seeds of one's own, to tune on; `BRAIN_CONFIG=FILE.toml` for a
-//! world model configured as `--config` does). Run k has seed `SEED_OFFSET + k`, burst run k
+//! world model configured as `--config` does; `SHOW_FAILS=1` lists the windows whose goal
+//! question was predicted wrong). Run k has seed `SEED_OFFSET + k`, burst run k
 //! `SEED_OFFSET + 50000 + k`.
 
 use host::simulation::ball_trials::{self, FrameSample};
@@ -60,6 +61,31 @@ fn main() {
     let mut walls: Vec<f32> = aheads.clone().filter(|a| a.wall_in_window).map(|a| a.error_m).collect();
     let goal_windows = aheads.clone().filter(|a| a.truth_goal() == Some(true)).count();
     let goal_wrong = aheads.clone().filter(|a| a.goal_wrong()).count();
+    let decided = aheads.clone().filter(|a| a.truth_goal().is_some()).count();
+    let grazes = aheads.clone().filter(|a| a.post_graze_m < ball_trials::POST_MARGIN_M).count();
+    let all = aheads.clone().count();
+    let horizon_only_wrong = aheads
+        .clone()
+        .filter(|a| a.truth_goal_horizon_only().is_some_and(|g| g != a.predicted_entry_s.is_some()))
+        .count();
+    if std::env::var_os("SHOW_FAILS").is_some() {
+        for (k, run) in runs.iter().enumerate() {
+            for s in run.iter().filter(|s| s.acquired && s.ahead.is_some_and(|a| a.goal_wrong())) {
+                let a = s.ahead.expect("filtered on it");
+                println!(
+                    "  goal wrong: seed {} t {:.3} s, truth entry {:?}, predicted entry {:?}, error {:.0} mm, inner {} outer {} graze {:.1} mm",
+                    offset + k as u64,
+                    s.t,
+                    a.truth_entry_s,
+                    a.predicted_entry_s,
+                    a.error_m * 1e3,
+                    a.truth_in_inner,
+                    a.truth_in_outer,
+                    a.post_graze_m * 1e3
+                );
+            }
+        }
+    }
     println!(
         "ball filter over the whole field: {} runs, seeds {offset} up, {contacts} wall contacts",
         runs.len()
@@ -71,8 +97,9 @@ fn main() {
     println!("  0.5 s ahead, free rolls:  {}", mm(&mut free));
     println!("  0.5 s ahead, wall hits:   {}", mm(&mut walls));
     println!(
-        "  0.5 s ahead, into a goal: {goal_windows} windows in; of all decided (no entry within {:.0} ms of the horizon) {goal_wrong} wrong",
-        ball_trials::GOAL_MARGIN_S * 1e3
+        "  0.5 s ahead, in a goal or not: {goal_windows} windows in; {decided} of {all} decided (not a goal line crossed within {:.0} ms of the window's ends, nor a post grazed within {:.0} mm: {grazes}), {goal_wrong} of them wrong ({horizon_only_wrong} with the horizon's margin only)",
+        ball_trials::GOAL_MARGIN_S * 1e3,
+        ball_trials::POST_MARGIN_M * 1e3
     );
 
     let bursts: Vec<Vec<FrameSample>> = (0..n(200))

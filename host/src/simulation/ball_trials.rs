@@ -27,11 +27,18 @@ use crate::{
 pub const RUN_S: f64 = 3.0;
 /// The prediction horizon measured, s.
 pub const AHEAD_S: f64 = 0.5;
-/// Whether the ball goes into a goal within the horizon is judged only where the truth decides
-/// it by this much: the true ball enters at least this long before the horizon ends, or not
-/// until at least this long after it, s (an entry at the horizon's edge is a matter of
-/// milliseconds, which a prediction cannot be held to).
+/// Whether the ball is in a goal within the horizon is judged only where the truth decides
+/// it by this much: the true ball is in one at some time at least this long inside the window
+/// (after the prediction is made, before the horizon ends), or in none until at least this
+/// long outside it, s (a ball crossing a goal line at either edge of the window is a matter of
+/// milliseconds, and of millimetres, which a prediction cannot be held to: a ball leaving a
+/// goal after its back threw it out is on its line at the window's start).
 pub const GOAL_MARGIN_S: f64 = 0.05;
+/// Nor is it judged where the true ball's path grazes a goal post: passes it with its edge
+/// within this distance of the post's corner, or meets the corner by less. About the 90th
+/// percentile of the 0.5 s prediction's error on free rolls (18.6 mm): which side of a post
+/// such a ball goes is a matter of millimetres of the camera's noise, m.
+pub const POST_MARGIN_M: f32 = 0.02;
 /// Frames without the ball in a burst run.
 pub const BURST_FRAMES: u32 = 10;
 /// The filter acquires the ball over its first frames (the first has no speed yet): the
@@ -166,6 +173,15 @@ pub struct Ahead {
     /// When the predicted trajectory first enters a goal, s after it was made (within
     /// [`AHEAD_S`]).
     pub predicted_entry_s: Option<f64>,
+    /// Whether the true ball was in a goal at some time [`GOAL_MARGIN_S`] or more inside the
+    /// window (after it was made, before its horizon).
+    pub truth_in_inner: bool,
+    /// Whether the true ball was in a goal at some time within [`GOAL_MARGIN_S`] of the
+    /// window or in it.
+    pub truth_in_outer: bool,
+    /// How close the true ball's path in the window came to grazing a goal post: the least
+    /// |distance from the ball's centre to a post's corner − the ball's radius|, m.
+    pub post_graze_m: f32,
 }
 
 /// Plays `run` with the world model configured as `world`; one sample per camera frame.
@@ -207,6 +223,17 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
                 wall_in_window: contacts.iter().any(|&(c, _)| c > made && c <= due),
                 truth_entry_s: in_goal.iter().find(|&&g| g >= made - 1e-9).map(|g| (g - made).max(0.0)),
                 predicted_entry_s,
+                truth_in_inner: in_goal
+                    .iter()
+                    .any(|&g| g >= made + GOAL_MARGIN_S && g <= due - GOAL_MARGIN_S),
+                truth_in_outer: in_goal
+                    .iter()
+                    .any(|&g| g >= made - GOAL_MARGIN_S && g <= due + GOAL_MARGIN_S),
+                post_graze_m: truth
+                    .iter()
+                    .filter(|(tt, _)| *tt >= made - 1e-9 && *tt <= due + 1e-9)
+                    .map(|(_, q)| post_graze_m(&field, *q))
+                    .fold(f32::INFINITY, f32::min),
             });
             false
         });
@@ -255,6 +282,12 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
     samples
 }
 
+/// |distance from a ball centred at `p` to the nearest goal post's corner − the ball's radius|, m.
+fn post_graze_m(field: &FieldGeometry, p: Vec2) -> f32 {
+    let post = Vec2::new(field.half_length().copysign(p.x), field.half_goal().copysign(p.y));
+    ((p - post).length() - crate::geom::BallModel::GOLF.radius_m).abs()
+}
+
 /// The world model's update as the brain makes it (we are yellow and attack +x, so the
 /// brain's frame is the field's).
 fn update(model: &mut WorldModel, frame: &DetectionFrame, received_s: f64) {
@@ -262,10 +295,28 @@ fn update(model: &mut WorldModel, frame: &DetectionFrame, received_s: f64) {
 }
 
 impl Ahead {
-    /// Whether the truth decides the goal question (see [`GOAL_MARGIN_S`]), and if so whether
-    /// the ball went in: `Some(true)` entered by the horizon less the margin, `Some(false)`
-    /// not by the horizon plus it.
+    /// Whether the truth decides the goal question, and if so whether the ball was in a goal
+    /// within the window: `Some(true)` in one at some time [`GOAL_MARGIN_S`] or more inside the
+    /// window, `Some(false)` in none within [`GOAL_MARGIN_S`] of it either; `None` when only
+    /// the window's edges were in (the ball crossing a goal line then, by millimetres) or when
+    /// the path grazed a post within [`POST_MARGIN_M`].
     pub fn truth_goal(&self) -> Option<bool> {
+        if self.post_graze_m < POST_MARGIN_M {
+            None
+        } else if self.truth_in_inner {
+            Some(true)
+        } else if self.truth_in_outer {
+            None
+        } else {
+            Some(false)
+        }
+    }
+
+    /// [`Ahead::truth_goal`] with only the horizon's margin: `Some(true)` when the true ball
+    /// was in a goal at some time from the window's start to [`GOAL_MARGIN_S`] before its
+    /// horizon, `None` when it first was within that margin of the horizon (the rule of the
+    /// figures before the start's margin and the posts' were added).
+    pub fn truth_goal_horizon_only(&self) -> Option<bool> {
         match self.truth_entry_s {
             Some(e) if e <= AHEAD_S - GOAL_MARGIN_S => Some(true),
             Some(e) if e <= AHEAD_S + GOAL_MARGIN_S => None,
@@ -350,4 +401,48 @@ pub fn chase(config: &SimConfig, brain: crate::BrainConfig, seed: u64) -> ChaseR
     }
     out.rejected_commands = lp.rejected_commands;
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ahead(inner: bool, outer: bool, graze_m: f32, predicted: bool) -> Ahead {
+        Ahead {
+            error_m: 0.0,
+            wall_in_window: false,
+            truth_entry_s: outer.then_some(0.0),
+            predicted_entry_s: predicted.then_some(0.1),
+            truth_in_inner: inner,
+            truth_in_outer: outer,
+            post_graze_m: graze_m,
+        }
+    }
+
+    #[test]
+    fn the_goal_question_is_judged_only_where_the_truth_decides_it() {
+        // In a goal well inside the window, clear of the posts: decided, and a "no" is wrong.
+        assert_eq!(ahead(true, true, 0.1, false).truth_goal(), Some(true));
+        assert!(ahead(true, true, 0.1, false).goal_wrong());
+        assert!(!ahead(true, true, 0.1, true).goal_wrong());
+        // In one only at the window's edges (leaving it at the start): not decided.
+        assert_eq!(ahead(false, true, 0.1, true).truth_goal(), None);
+        assert!(!ahead(false, true, 0.1, true).goal_wrong());
+        // In none: decided, and a "yes" is wrong.
+        assert_eq!(ahead(false, false, 0.1, false).truth_goal(), Some(false));
+        assert!(ahead(false, false, 0.1, true).goal_wrong());
+        // A path that grazes a post is not decided either way.
+        assert_eq!(ahead(true, true, POST_MARGIN_M * 0.5, false).truth_goal(), None);
+        assert_eq!(ahead(false, false, POST_MARGIN_M * 0.5, true).truth_goal(), None);
+    }
+
+    #[test]
+    fn a_post_graze_is_the_ball_edge_distance_to_the_nearest_post_corner() {
+        let field = FieldGeometry::default();
+        let r = crate::geom::BallModel::GOLF.radius_m;
+        let corner = Vec2::new(-field.half_length(), field.half_goal());
+        // Touching the corner from the field side, and 5 cm clear of it.
+        assert!(post_graze_m(&field, corner + Vec2::new(r, 0.0)) < 1e-6);
+        assert!((post_graze_m(&field, corner + Vec2::new(0.0, -(r + 0.05))) - 0.05).abs() < 1e-5);
+    }
 }
