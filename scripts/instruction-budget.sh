@@ -14,7 +14,7 @@ bin="$root/target/release/examples/instructions"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 # workload, the function counted, the units the count is for
-workloads="brain-tick measured_brain_ticks 600 vision measured_vision 10 match-second measured_match_second 1"
+workloads="brain-tick measured_brain_ticks 3000 vision measured_vision 10 match-second measured_match_second 1"
 status=0
 new=""
 set -- $workloads

@@ -4,8 +4,11 @@
 //! `host/instruction-budgets.txt`. Run alone, it runs one workload and prints nothing but its
 //! units.
 //!
-//! - `brain-tick`: a 5 v 5 brain (the full team) ticking on 600 frames recorded from a
-//!   simulated match (filter, strategy with SPAR, skills, control, the command set).
+//! - `brain-tick`: a 5 v 5 brain (the full team) ticking on 3000 frames (50 s of play)
+//!   recorded from a simulated match (filter, strategy with SPAR, skills, control, the command
+//!   set). Fewer frames stood for one moment of the match, and any change to the simulator
+//!   moved the count by the moment it recorded: 600 frames from 10 s in gave 218,125 a tick
+//!   and, with the simulator's wall friction changed and the brain not, 359,903.
 //! - `vision`: our vision on one rendered 640×480 frame with 10 robots and the ball, 10 times.
 //! - `match-second`: one simulated second of the default 5 v 5 match against `chaser`
 //!   (physics, firmware cores, camera, both teams, referee).
@@ -54,11 +57,11 @@ fn main() {
     let workload = std::env::args().nth(1).unwrap_or_default();
     match workload.as_str() {
         "brain-tick" => {
-            // 10 s of a match, then the next 600 frames' inputs.
+            // 10 s of a match, then the next 3000 frames' inputs (to the end of the first half).
             let mut lp = default_match();
             lp.run_until(10.0);
             let mut inputs = Vec::new();
-            while inputs.len() < 600 {
+            while inputs.len() < 3000 {
                 let before = lp.frames;
                 lp.step();
                 if lp.frames != before
@@ -70,7 +73,7 @@ fn main() {
             // A fresh brain configured as the match's (the simulator's field in it).
             let mut brain = Brain::new(*lp.brain.config());
             let n = measured_brain_ticks(&mut brain, &inputs);
-            println!("600 ticks ({n} commands)");
+            println!("3000 ticks ({n} commands)");
         }
         "vision" => {
             let mut sim = sim::Sim::new(SimConfig::default(), &demo::match_setup(5));

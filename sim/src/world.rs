@@ -165,6 +165,18 @@ pub enum SimEvent {
 /// Rapier's speculative contacts start this far out, m: beyond a 4 m/s ball's step.
 pub const PREDICTION_DISTANCE_M: f32 = 0.03;
 
+/// Coulomb friction between the ball and the walls (the goals' too) in a step where their
+/// contact is only speculative (the ball not yet at the wall), applied by the simulator itself
+/// after the step from the step's normal impulse (dimensionless). Rapier's friction on such a
+/// contact depended on where in a step the ball met the wall: anywhere from all of it to
+/// almost none (a ball at 3.2 m/s into a long wall, 1.45 m/s along it, kept 70–99 % of its
+/// along-wall speed by the step's phase alone). With the walls' restitution of 0.6 a bounce's
+/// normal impulse is 1.6 m·vn, so this takes 0.15 × vn of the along-wall speed (at most a
+/// third of its contact point's: then the ball rolls on the wall), as rapier did in most
+/// bounces and as the host's ball filter models it. A ball at the wall (pressed on it by a
+/// robot) keeps rapier's friction.
+pub const BALL_WALL_FRICTION: f32 = 0.15 / 1.6;
+
 /// Bodies touch when their surfaces are within this distance, m (the `touch` and `contact`
 /// events, and [`Sim::robot_in_contact`]).
 pub const TOUCH_DISTANCE_M: f32 = 0.001;
@@ -222,6 +234,9 @@ pub struct Sim {
     world: PhysicsWorld,
     ball: RigidBodyHandle,
     ball_collider: ColliderHandle,
+    /// The walls whose contact with the ball was speculative in the last step (its friction
+    /// taken off by [`SpeculativeWallFriction`]).
+    speculative_walls: std::sync::Mutex<Vec<ColliderHandle>>,
     robots: Vec<SimRobot>,
     camera: Camera,
     radio: [RadioChannel; 2],
@@ -323,6 +338,7 @@ impl Sim {
             world,
             ball,
             ball_collider,
+            speculative_walls: std::sync::Mutex::new(Vec::new()),
             robots,
             radio: [
                 RadioChannel::new(stream(config.seed, Stream::RadioYellow)),
@@ -405,7 +421,9 @@ impl Sim {
             ball.set_linvel(v, true);
         }
         self.apply_rolling_friction(dt);
-        self.world.step();
+        let hooks = SpeculativeWallFriction { ball: self.ball_collider, walls: &self.speculative_walls };
+        self.world.step_with_events(&hooks, &());
+        self.apply_wall_friction();
         self.steps += 1;
         let now = self.time();
         self.detect_touches(now);
@@ -534,6 +552,33 @@ impl Sim {
         }
     }
 
+    /// The ball's friction with the walls ([`BALL_WALL_FRICTION`]) from the normal impulse of
+    /// the step just made: the impulse along the wall that slows the ball's contact point,
+    /// never past rolling (a disc, I = m r² / 2: the contact point's speed along the wall is
+    /// its speed less its spin times its radius, and an impulse j changes it by 3 j / m).
+    fn apply_wall_friction(&mut self) {
+        let r = self.config.ball.radius;
+        let mut walls = self.speculative_walls.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        for wall in walls.drain(..) {
+            let Some(pair) = self.world.contact_pair(self.ball_collider, wall) else { continue };
+            let impulse = pair.total_impulse();
+            let normal_impulse = impulse.length();
+            if normal_impulse <= 0.0 {
+                continue;
+            }
+            // The impulse on collider 1 is along -normal: turn it to the one on the ball.
+            let on_ball = if pair.collider1 == self.ball_collider { -impulse } else { impulse };
+            let n = on_ball / normal_impulse;
+            let t = Vector::new(-n.y, n.x);
+            let body = &mut self.world.bodies[self.ball];
+            let (v, w, m) = (body.linvel(), body.angvel(), body.mass());
+            let contact = v.dot(t) - w * r;
+            let j = (BALL_WALL_FRICTION * normal_impulse).min(m * contact.abs() / 3.0) * contact.signum();
+            body.set_linvel(v - t * (j / m), true);
+            body.set_angvel(w + 2.0 * j / (m * r), true);
+        }
+    }
+
     fn apply_rolling_friction(&mut self, dt: f32) {
         let b = &self.config.ball;
         let body = &mut self.world.bodies[self.ball];
@@ -628,5 +673,31 @@ impl Sim {
             f.push_robot(RobotDetection::new(r.team, r.x, r.y, Some(r.id), Some(r.heading)));
         }
         f
+    }
+}
+
+/// Takes rapier's friction off the ball's contacts with a wall (a fixed collider, no body)
+/// while they are all speculative, and notes the wall: [`Sim`] applies the friction itself
+/// after the step, the same whatever the step's phase (see [`BALL_WALL_FRICTION`]). The ball's
+/// contacts with robots, and with a wall it is at, keep rapier's.
+struct SpeculativeWallFriction<'a> {
+    ball: ColliderHandle,
+    walls: &'a std::sync::Mutex<Vec<ColliderHandle>>,
+}
+
+impl PhysicsHooks for SpeculativeWallFriction<'_> {
+    fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
+        let wall = match (context.rigid_body1, context.rigid_body2) {
+            (None, Some(_)) if context.collider2 == self.ball => context.collider1,
+            (Some(_), None) if context.collider1 == self.ball => context.collider2,
+            _ => return,
+        };
+        if let ModifiableContacts::Rigid(m) = &mut context.contacts
+            && !m.solver_contacts.is_empty()
+            && m.solver_contacts.iter().all(|c| c.dist > 0.0)
+        {
+            *m.friction = 0.0;
+            self.walls.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(wall);
+        }
     }
 }

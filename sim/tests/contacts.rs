@@ -203,3 +203,34 @@ fn a_fast_ball_that_glances_a_robot_within_one_step_touches_it() {
     assert!(deflected > 100, "only {deflected} balls met the robot: the layout is wrong");
     assert!(missed.is_empty(), "{} of {deflected} deflections raised no touch: {missed:?}", missed.len());
 }
+
+#[test]
+fn a_bounce_loses_the_same_along_wall_speed_wherever_in_a_step_it_falls() {
+    // A ball into the long wall at 3.2 m/s, 1.45 m/s along it, started at 24 points across
+    // one step's travel: the wall's friction takes sim::BALL_WALL_FRICTION × the normal
+    // impulse, 0.15 × the normal speed (here under a third of the along-wall speed), every
+    // time. Rapier's own friction, bounded by its speculative contact's share of the impulse,
+    // kept 70–96 % by the phase alone.
+    let c = config();
+    let (vt, vn) = (1.45f32, 3.2f32);
+    let kept: Vec<f32> = (0..24)
+        .map(|k| {
+            let y = 0.5 + k as f32 * vn / c.physics_hz as f32 / 24.0;
+            let mut sim = Sim::new(c, &Setup { ball_xy: (0.0, y), ball_velocity: (vt, vn), robots: vec![] });
+            let mut before = sim.ball();
+            for _ in 0..240 {
+                sim.step();
+                let b = sim.ball();
+                if b.vy < 0.0 {
+                    return b.vx / before.vx;
+                }
+                before = b;
+            }
+            panic!("start y {y}: no bounce");
+        })
+        .collect();
+    let (lo, hi) = kept.iter().fold((f32::INFINITY, 0f32), |(lo, hi), &k| (lo.min(k), hi.max(k)));
+    assert!(hi - lo < 0.005, "along-wall speed kept varies with the phase: {lo:.3}..{hi:.3}");
+    let model = 1.0 - 0.15 * vn / vt;
+    assert!((lo - model).abs() < 0.02, "kept {lo:.3}, the filter's model {model:.3}");
+}

@@ -305,7 +305,7 @@ fn a_scenario_hands_our_team_to_the_strategy_with_a_pinned_role() {
         format!(
             "duration_s = 4.0\nopponent = \"idle\"\nstrategy = \"{strategy}\"\n[ball]\nposition = [0.5, 0.2]\n\
              [[robots]]\nteam = \"yellow\"\nid = 0\npose = [-1.2, 0.0, 0.0]\n\
-             [[robots]]\nteam = \"yellow\"\nid = 1\npose = [0.3, -0.4, 0.0]\nrole = \"{role}\"\n\
+             [[robots]]\nteam = \"yellow\"\nid = 1\npose = [-0.3, -0.4, 0.0]\nrole = \"{role}\"\n\
              [[robots]]\nteam = \"yellow\"\nid = 2\npose = [-0.3, 0.3, 0.0]\n"
         )
     };
@@ -314,7 +314,8 @@ fn a_scenario_hands_our_team_to_the_strategy_with_a_pinned_role() {
     // Robot 1 keeps goal though robot 0 stands nearer it; robot 0 plays another role. It is
     // judged on how near our goal line it came, not where it is at the end: the attacker may
     // score at once, the ball come back off the goal's back (a scenario has no referee to
-    // restart) and the goalkeeper go out to clear it.
+    // restart) and the goalkeeper go out to clear it. It starts in our half: from 0.3 m up
+    // the field it met that ball, rolling the length of the field, before it reached its line.
     let mut nearest = f32::INFINITY;
     while lp.sim.time() < s.duration_s {
         lp.run_until(lp.sim.time() + 0.1);
