@@ -97,8 +97,9 @@ fn main() {
     println!("  0.5 s ahead, free rolls:  {}", mm(&mut free));
     println!("  0.5 s ahead, wall hits:   {}", mm(&mut walls));
     println!(
-        "  0.5 s ahead, in a goal or not: {goal_windows} windows in; {decided} of {all} decided (not a goal line crossed within {:.0} ms of the window's ends, nor a post grazed within {:.0} mm: {grazes}), {goal_wrong} of them wrong ({horizon_only_wrong} with the horizon's margin only)",
+        "  0.5 s ahead, in a goal or not: {goal_windows} windows in; {decided} of {all} decided (not a goal line crossed within {:.0} ms of the window's ends, nor the ball within {:.0} mm of one, nor a post grazed within {:.0} mm: {grazes}), {goal_wrong} of them wrong ({horizon_only_wrong} with the horizon's margin only)",
         ball_trials::GOAL_MARGIN_S * 1e3,
+        ball_trials::LINE_MARGIN_M * 1e3,
         ball_trials::POST_MARGIN_M * 1e3
     );
 

@@ -52,6 +52,17 @@ pub struct BallFilterConfig {
     /// Below this speed the ball is at rest: its velocity is zero, in the filter and in the
     /// prediction (a length that small cannot be divided by: it underflows), m/s.
     pub rest_speed_m_s: f32,
+    /// A ball estimated slower than this may be still: it is predicted with
+    /// [`BallFilterConfig::still_accel_sigma`] instead, so that the frames of a ball at rest
+    /// average out, while a detection that model does not expect (beyond
+    /// [`BallFilterConfig::still_gate`]) is taken with the rolling ball's model, as before (a
+    /// kick from rest loses nothing); m/s (0: off).
+    pub still_speed_m_s: f32,
+    /// Standard deviation of the unmodelled acceleration of a still ball, m/s².
+    pub still_accel_sigma: f32,
+    /// Squared Mahalanobis distance within which a detection is what a still ball would give
+    /// (χ², 2 dof; dimensionless).
+    pub still_gate: f32,
 }
 
 impl Default for BallFilterConfig {
@@ -70,6 +81,9 @@ impl Default for BallFilterConfig {
             post_bounce_sigma: 0.5,
             radius_m: BallModel::GOLF.radius_m,
             rest_speed_m_s: 1e-3,
+            still_speed_m_s: 0.05,
+            still_accel_sigma: 0.05,
+            still_gate: 9.0,
         }
     }
 }
@@ -190,33 +204,14 @@ impl BallFilter {
         };
         let dt = (t_s - self.t) as f32;
         if dt > 0.0 {
-            // In steps of at most a ball radius of travel, so that no wall or post is passed
-            // through unseen.
-            let steps = (kf.velocity().length() * dt / c.radius_m).ceil().clamp(1.0, MAX_SUBSTEPS);
-            let h = dt / steps;
-            for _ in 0..steps as u32 {
-                // Rolling friction as a known input: slows the speed by a·h, never past zero; a
-                // ball slower than the rest speed stops.
-                let v = kf.velocity();
-                let speed = v.length();
-                let dv = if speed > c.rest_speed_m_s {
-                    -v / speed * (c.rolling_deceleration * h).min(speed)
-                } else {
-                    -v
-                };
-                kf.predict(h, c.process_accel_sigma, dv);
-                // The walls are in the process model: a state carried past one bounces (a
-                // corner is two walls).
-                for _ in 0..2 {
-                    let Some(b) = rebound(&c, &self.field, kf.position(), kf.velocity(), self.spin, h) else {
-                        break;
-                    };
-                    let along = b.normal.perp_dot(kf.velocity()).abs();
-                    kf.reflect(b.normal, b.at, b.restitution, b.along_dv, c.bounce_sigma * along);
-                    if b.post {
-                        kf.add_velocity_variance((c.post_bounce_sigma * kf.velocity().length()).powi(2));
-                    }
-                    self.spin = b.spin;
+            let still = kf.velocity().length() <= c.still_speed_m_s;
+            let (mut still_kf, mut still_spin) = (*kf, self.spin);
+            advance(&c, &self.field, kf, &mut self.spin, dt, c.process_accel_sigma);
+            if still {
+                advance(&c, &self.field, &mut still_kf, &mut still_spin, dt, c.still_accel_sigma);
+                // A still ball's model, unless the detection says the ball moves.
+                if z.is_none_or(|z| still_kf.distance2(z, c.measurement_sigma_m) <= c.still_gate) {
+                    (*kf, self.spin) = (still_kf, still_spin);
                 }
             }
             self.t = t_s;
@@ -311,6 +306,39 @@ impl BallFilter {
             out.samples.push(s);
         }
         true
+    }
+}
+
+/// Carries the filter's state `kf` (and the spin the bounces give it) `dt` s on with the
+/// unmodelled acceleration `accel_sigma` (m/s²): in steps of at most a ball radius of travel,
+/// so that no wall or post is passed through unseen; rolling friction as a known input (it
+/// slows the speed by a·h, never past zero; a ball slower than the rest speed stops); and the
+/// walls in the process model (a state carried past one bounces; a corner is two walls).
+fn advance(
+    c: &BallFilterConfig,
+    field: &FieldGeometry,
+    kf: &mut ConstantVelocity,
+    spin: &mut f32,
+    dt: f32,
+    accel_sigma: f32,
+) {
+    let steps = (kf.velocity().length() * dt / c.radius_m).ceil().clamp(1.0, MAX_SUBSTEPS);
+    let h = dt / steps;
+    for _ in 0..steps as u32 {
+        let v = kf.velocity();
+        let speed = v.length();
+        let dv =
+            if speed > c.rest_speed_m_s { -v / speed * (c.rolling_deceleration * h).min(speed) } else { -v };
+        kf.predict(h, accel_sigma, dv);
+        for _ in 0..2 {
+            let Some(b) = rebound(c, field, kf.position(), kf.velocity(), *spin, h) else { break };
+            let along = b.normal.perp_dot(kf.velocity()).abs();
+            kf.reflect(b.normal, b.at, b.restitution, b.along_dv, c.bounce_sigma * along);
+            if b.post {
+                kf.add_velocity_variance((c.post_bounce_sigma * kf.velocity().length()).powi(2));
+            }
+            *spin = b.spin;
+        }
     }
 }
 
@@ -622,6 +650,47 @@ mod tests {
         *state ^= *state >> 7;
         *state ^= *state << 17;
         (*state >> 40) as f32 / (1u64 << 23) as f32 - 1.0
+    }
+
+    /// The RMS error of the estimate of a ball at rest at `at`, over frames 30–120 of noise
+    /// uniform in ±3.5 mm (σ 2 mm, the simulator's camera), and the speed it estimates four
+    /// frames after that ball is kicked at 2 m/s (a kick is outliers to either model, and the
+    /// third that agree restart the filter at their speed).
+    fn still_then_kicked(c: BallFilterConfig, at: Vec2, state: &mut u64) -> (f32, f32) {
+        let mut f = BallFilter::new(c, FieldGeometry::ROBOCUP99);
+        let (mut sum, mut n) = (0.0, 0);
+        for i in 0..=120 {
+            let z = at + Vec2::new(noise(state), noise(state)) * 0.0035;
+            f.update(f64::from(i) / 60.0, Some(z));
+            if i >= 30 {
+                sum += (f.estimate().expect("seen").position - at).length_squared();
+                n += 1;
+            }
+        }
+        for i in 1..=4 {
+            let z = at + Vec2::new(2.0 * i as f32 / 60.0, 0.0);
+            f.update(f64::from(120 + i) / 60.0, Some(z));
+        }
+        ((sum / n as f32).sqrt(), f.estimate().expect("seen").velocity.length())
+    }
+
+    #[test]
+    fn a_still_ball_is_averaged_and_a_kick_from_rest_is_followed_as_before() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let at = Vec2::new(0.3, -0.2);
+        let (still_rms, still_kicked) = still_then_kicked(BallFilterConfig::default(), at, &mut state);
+        let rolling = BallFilterConfig { still_speed_m_s: 0.0, ..BallFilterConfig::default() };
+        let (rolling_rms, rolling_kicked) = still_then_kicked(rolling, at, &mut state);
+        assert!(
+            still_rms < 0.6 * rolling_rms && still_rms < 0.001,
+            "at rest: {:.2} mm RMS with the still model, {:.2} mm without",
+            still_rms * 1e3,
+            rolling_rms * 1e3
+        );
+        assert!(
+            (still_kicked - rolling_kicked).abs() < 0.05 && still_kicked > 1.0,
+            "four frames after a kick from rest: {still_kicked:.2} m/s with the still model, {rolling_kicked:.2} without"
+        );
     }
 
     #[test]

@@ -39,6 +39,11 @@ pub const GOAL_MARGIN_S: f64 = 0.05;
 /// percentile of the 0.5 s prediction's error on free rolls (18.6 mm): which side of a post
 /// such a ball goes is a matter of millimetres of the camera's noise, m.
 pub const POST_MARGIN_M: f32 = 0.02;
+/// Nor where the true ball is only this near a goal's line, in or out, in the window: it is in
+/// a goal for the question only this far past the line, and out of them only this far
+/// outside. A ball resting or rolling along the line, 0.1–2 mm inside it, is on the wrong side
+/// by the camera's noise (2 mm), however well its still frames are averaged, m.
+pub const LINE_MARGIN_M: f32 = 0.003;
 /// Frames without the ball in a burst run.
 pub const BURST_FRAMES: u32 = 10;
 /// The filter acquires the ball over its first frames (the first has no speed yet): the
@@ -173,11 +178,11 @@ pub struct Ahead {
     /// When the predicted trajectory first enters a goal, s after it was made (within
     /// [`AHEAD_S`]).
     pub predicted_entry_s: Option<f64>,
-    /// Whether the true ball was in a goal at some time [`GOAL_MARGIN_S`] or more inside the
-    /// window (after it was made, before its horizon).
+    /// Whether the true ball was in a goal, [`LINE_MARGIN_M`] past its line, at some time
+    /// [`GOAL_MARGIN_S`] or more inside the window (after it was made, before its horizon).
     pub truth_in_inner: bool,
-    /// Whether the true ball was in a goal at some time within [`GOAL_MARGIN_S`] of the
-    /// window or in it.
+    /// Whether the true ball was in a goal or within [`LINE_MARGIN_M`] of one at some time
+    /// within [`GOAL_MARGIN_S`] of the window or in it.
     pub truth_in_outer: bool,
     /// How close the true ball's path in the window came to grazing a goal post: the least
     /// |distance from the ball's centre to a post's corner − the ball's radius|, m.
@@ -196,6 +201,8 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
     let mut truth: Vec<(f64, Vec2)> = Vec::new();
     let mut contacts: Vec<(f64, bool)> = Vec::new();
     let mut in_goal: Vec<f64> = Vec::new();
+    // Times the ball was in a goal by more than the line's margin, and within it of one.
+    let (mut in_deep, mut in_near): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     let mut v_prev = run.velocity;
     let mut first_seen: Option<f64> = None;
     while sim.time() < RUN_S + AHEAD_S + GOAL_MARGIN_S {
@@ -212,6 +219,13 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
         if field.goal_side(p.x, p.y).is_some() {
             in_goal.push(t);
         }
+        let m = LINE_MARGIN_M;
+        if field.goal_side(p.x.abs() - m, p.y.abs() + m).is_some() {
+            in_deep.push(t);
+        }
+        if field.goal_side(p.x.abs() + m, (p.y.abs() - m).max(0.0)).is_some() {
+            in_near.push(t);
+        }
         truth.push((t, p));
         pending.retain(|&(i, due, predicted, predicted_entry_s, made)| {
             if due + GOAL_MARGIN_S > t + 1e-9 {
@@ -223,10 +237,10 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
                 wall_in_window: contacts.iter().any(|&(c, _)| c > made && c <= due),
                 truth_entry_s: in_goal.iter().find(|&&g| g >= made - 1e-9).map(|g| (g - made).max(0.0)),
                 predicted_entry_s,
-                truth_in_inner: in_goal
+                truth_in_inner: in_deep
                     .iter()
                     .any(|&g| g >= made + GOAL_MARGIN_S && g <= due - GOAL_MARGIN_S),
-                truth_in_outer: in_goal
+                truth_in_outer: in_near
                     .iter()
                     .any(|&g| g >= made - GOAL_MARGIN_S && g <= due + GOAL_MARGIN_S),
                 post_graze_m: truth
@@ -298,8 +312,9 @@ impl Ahead {
     /// Whether the truth decides the goal question, and if so whether the ball was in a goal
     /// within the window: `Some(true)` in one at some time [`GOAL_MARGIN_S`] or more inside the
     /// window, `Some(false)` in none within [`GOAL_MARGIN_S`] of it either; `None` when only
-    /// the window's edges were in (the ball crossing a goal line then, by millimetres) or when
-    /// the path grazed a post within [`POST_MARGIN_M`].
+    /// the window's edges were in (the ball crossing a goal line then, by millimetres), when
+    /// the ball was no farther than [`LINE_MARGIN_M`] past a line, or when the path grazed a
+    /// post within [`POST_MARGIN_M`].
     pub fn truth_goal(&self) -> Option<bool> {
         if self.post_graze_m < POST_MARGIN_M {
             None
