@@ -216,15 +216,12 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
             contacts.push((t, end));
         }
         v_prev = v;
-        if field.goal_side(p.x, p.y).is_some() {
-            in_goal.push(t);
-        }
-        let m = LINE_MARGIN_M;
-        if field.goal_side(p.x.abs() - m, p.y.abs() + m).is_some() {
-            in_deep.push(t);
-        }
-        if field.goal_side(p.x.abs() + m, (p.y.abs() - m).max(0.0)).is_some() {
-            in_near.push(t);
+        for (list, margin) in
+            [(&mut in_goal, 0.0), (&mut in_deep, LINE_MARGIN_M), (&mut in_near, -LINE_MARGIN_M)]
+        {
+            if in_goal_by(&field, p, margin) {
+                list.push(t);
+            }
         }
         truth.push((t, p));
         pending.retain(|&(i, due, predicted, predicted_entry_s, made)| {
@@ -294,6 +291,12 @@ pub fn play(config: &SimConfig, world: WorldConfig, run: &BallRun) -> Vec<FrameS
         }
     }
     samples
+}
+
+/// Whether a ball centred at `p` is in a goal by `margin` (m): at least that far past the goal
+/// line and inside the goal's sides; a negative margin, within that distance of a goal.
+fn in_goal_by(field: &FieldGeometry, p: Vec2, margin: f32) -> bool {
+    field.goal_side(p.x.abs() - margin, (p.y.abs() + margin).max(0.0)).is_some()
 }
 
 /// |distance from a ball centred at `p` to the nearest goal post's corner − the ball's radius|, m.
@@ -449,6 +452,23 @@ mod tests {
         // A path that grazes a post is not decided either way.
         assert_eq!(ahead(true, true, POST_MARGIN_M * 0.5, false).truth_goal(), None);
         assert_eq!(ahead(false, false, POST_MARGIN_M * 0.5, true).truth_goal(), None);
+    }
+
+    #[test]
+    fn a_ball_is_in_a_goal_by_a_margin_only_that_far_past_its_line() {
+        let field = FieldGeometry::default();
+        let (hl, m) = (field.half_length(), LINE_MARGIN_M);
+        // 2 mm past our line, and 2 mm short of theirs.
+        let (past, short) = (Vec2::new(-hl - 0.002, 0.1), Vec2::new(hl - 0.002, -0.1));
+        assert!(
+            in_goal_by(&field, past, 0.0) && !in_goal_by(&field, past, m) && in_goal_by(&field, past, -m)
+        );
+        assert!(
+            !in_goal_by(&field, short, 0.0) && !in_goal_by(&field, short, m) && in_goal_by(&field, short, -m)
+        );
+        // Deep in, but 2 mm inside a side of the goal: in, not in by the margin.
+        let by_side = Vec2::new(hl + 0.05, field.half_goal() - 0.002);
+        assert!(in_goal_by(&field, by_side, 0.0) && !in_goal_by(&field, by_side, m));
     }
 
     #[test]
