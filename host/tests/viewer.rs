@@ -214,18 +214,23 @@ fn a_screenshot_shows_the_ball_and_the_robots_where_the_state_puts_them() {
         }
         None => assert!(orange.is_empty(), "no ball in the scene, yet {} pixels of its colour", orange.len()),
     }
-    // The check has teeth: two ticks either side, something (the ball, a robot) is more than
-    // 3 px elsewhere on the screen, so a page that drew another tick's view would fail it.
+    // The check has teeth: within ten ticks either side, something (the ball, a robot) is more
+    // than 3 px elsewhere on the screen, so a page that drew a view that far off would fail it.
+    // (Not two ticks: at a quiet moment of the match, with the ball at rest and the robots
+    // turning, nothing moved 3 px between views 171 and 173, and a page that drew either
+    // would have drawn the same picture.)
     let now = places(&scene);
-    for other in [seq - 2, seq + 2] {
-        let then = places(&self::scene(&log, other));
-        let moved = now
-            .iter()
-            .filter_map(|(id, p)| then.get(id).map(|q| (p.0 - q.0).hypot(p.1 - q.1)))
-            .fold(0.0, f64::max);
+    for side in [-1i64, 1] {
+        let moved = (2..=10).any(|k| {
+            let then = places(&self::scene(&log, seq.saturating_add_signed(side * k)));
+            now.iter()
+                .filter_map(|(id, p)| then.get(id).map(|q| (p.0 - q.0).hypot(p.1 - q.1)))
+                .any(|d| d > 3.0)
+        });
         assert!(
-            moved > 3.0,
-            "nothing moved between views {other} and {seq}: the screenshot cannot tell them apart"
+            moved,
+            "nothing moved within ten views {} of view {seq}: the screenshot cannot tell them apart",
+            if side < 0 { "before" } else { "after" }
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
