@@ -10,7 +10,11 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::{BrainConfig, brain::ConfigError, io::serial::SerialConfig};
+use crate::{
+    BrainConfig,
+    brain::ConfigError,
+    io::{referee::RefereeKind, serial::SerialConfig},
+};
 
 /// The side of our goal, as the camera sees the field.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -44,6 +48,9 @@ pub struct MatchConfig {
     /// An address off the loopback also needs `--viewer-public` on the command line.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub viewer: Option<std::net::SocketAddr>,
+    /// Where the game state comes from: `"none"` (play runs throughout), `"operator"` (calls
+    /// typed on standard input), `"bus"` (`node brain`: what `node referee` publishes).
+    pub referee: RefereeKind,
 }
 
 impl Default for MatchConfig {
@@ -55,6 +62,7 @@ impl Default for MatchConfig {
             colors: None,
             log_dir: "logs".into(),
             viewer: None,
+            referee: RefereeKind::None,
         }
     }
 }

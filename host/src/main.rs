@@ -192,6 +192,12 @@ struct MatchArgs {
     /// `<match.log_dir>/match-<unix ms>.mcap` (`logs/`).
     #[arg(long)]
     log: Option<PathBuf>,
+    /// Where the game state comes from: `none` (play runs throughout), `operator` (calls typed
+    /// on standard input, a line each: halt, stop, kickoff yellow|blue, run, goal yellow|blue;
+    /// halted until the first), `bus` (`node brain` only: what `node referee` publishes);
+    /// default: the configuration's `match.referee` (none).
+    #[arg(long, value_enum)]
+    referee: Option<host::io::referee::RefereeKind>,
     #[command(flatten)]
     viewer: ViewerArgs,
 }
@@ -310,6 +316,9 @@ enum Stage {
     Brain,
     /// Commands from the bus → the serial radio.
     Radio,
+    /// An operator's referee calls, a line each on standard input → the game state on the bus
+    /// (for `node brain --referee bus`).
+    Referee,
     /// The brain's pictures from the bus → the live viewer (`--viewer ADDR`, default
     /// 127.0.0.1:8099).
     Viewer,
@@ -476,6 +485,27 @@ impl FieldSetup {
         Ok((brain_config, GameState::new(GameCommand::Running, yellow_attacks), side))
     }
 
+    /// The referee asked for (`--referee`, else the configuration's), for a game whose sides
+    /// are those of `sides`; `bus` only where the stage has one.
+    fn referee(
+        &self,
+        a: &MatchArgs,
+        sides: proto::msg::GameState,
+        bus: Option<&host::io::bus::Bus>,
+    ) -> Result<Box<dyn host::io::referee::GameSource>> {
+        use host::io::referee::{BusGame, Operator, RefereeKind};
+        Ok(match a.referee.unwrap_or(self.file.field_match.referee) {
+            RefereeKind::None => Box::new(sides),
+            RefereeKind::Operator => Box::new(Operator::stdin(sides)),
+            RefereeKind::Bus => match bus {
+                Some(bus) => Box::new(BusGame::new(bus, sides)?),
+                None => anyhow::bail!(
+                    "referee `bus`: `match` has no process bus; run `node referee` and `node brain --referee bus`, or give --referee operator"
+                ),
+            },
+        })
+    }
+
     fn radio(&self, a: &MatchArgs) -> host::io::serial::SerialConfig {
         let file = &self.file;
         host::io::serial::SerialConfig {
@@ -537,7 +567,7 @@ fn play_logged<S, K>(
     source: &mut S,
     sink: &mut K,
     brain_config: host::BrainConfig,
-    game: &proto::msg::GameState,
+    game: &mut dyn host::io::referee::GameSource,
     mut log: host::io::log::MatchLog,
     mut show: impl FnMut(&host::io::view::FieldView),
     stop: &std::sync::atomic::AtomicBool,
@@ -582,7 +612,8 @@ where
 
 fn field_match(a: &MatchArgs) -> Result<()> {
     let setup = FieldSetup::read(a)?;
-    let (brain_config, game, side) = setup.brain(a)?;
+    let (brain_config, sides, side) = setup.brain(a)?;
+    let mut game = setup.referee(a, sides, None)?;
     let radio_config = setup.radio(a);
     // Every input is checked before the radio opens, so a bad one never moves a robot.
     let (mut source, camera_path) = setup.vision(a)?;
@@ -615,7 +646,7 @@ fn field_match(a: &MatchArgs) -> Result<()> {
             w.show(v);
         }
     };
-    let stats = play_logged(&mut source, &mut radio, brain_config, &game, log, show, &stop)?;
+    let stats = play_logged(&mut source, &mut radio, brain_config, game.as_mut(), log, show, &stop)?;
     println!(
         "ticks {}, frames refused {}, ticks unsent {}; {}",
         stats.ticks,
@@ -637,6 +668,9 @@ fn radio_summary(radio: &host::io::serial::SerialRadio) -> String {
 
 /// `node`: one stage of the match on the process bus.
 mod node {
+    /// How often `node referee` publishes the game state when it has not changed.
+    const REFEREE_REPEAT: core::time::Duration = core::time::Duration::from_millis(100);
+
     use anyhow::Result;
     use host::io::{
         bus::{Bus, BusCommands, BusDetections},
@@ -681,9 +715,10 @@ mod node {
                 println!("frames published {sent}, refused {refused}");
             }
             Stage::Brain => {
-                let (brain_config, game, side) = setup.brain(a)?;
+                let (brain_config, sides, side) = setup.brain(a)?;
                 // The bus first: a log is made only for a brain that can run.
                 let bus = open("brain")?;
+                let mut game = setup.referee(a, sides, Some(&bus))?;
                 let mut source = BusDetections::new(&bus)?;
                 let mut sink = BusCommands::new(&bus)?;
                 let views = bus.view_publisher()?;
@@ -704,8 +739,15 @@ mod node {
                         tracing::warn!("node brain: a view not published: {e}");
                     }
                 };
-                let stats =
-                    super::play_logged(&mut source, &mut sink, brain_config, &game, log, show, &stop)?;
+                let stats = super::play_logged(
+                    &mut source,
+                    &mut sink,
+                    brain_config,
+                    game.as_mut(),
+                    log,
+                    show,
+                    &stop,
+                )?;
                 println!("ticks {}", stats.ticks);
             }
             Stage::Radio => {
@@ -723,6 +765,24 @@ mod node {
                     }
                 }
                 println!("ticks unsent {unsent}; {}", super::radio_summary(&radio));
+            }
+            Stage::Referee => {
+                use host::io::referee::{GameSource, Operator};
+                let bus = open("referee")?;
+                let states = bus.publisher::<proto::msg::GameState>()?;
+                let mut operator = Operator::stdin(proto::msg::GameState::RUNNING);
+                tracing::info!("node referee: calls on standard input onto {prefix}/game");
+                // Published at every change and every 100 ms besides, so a brain that starts
+                // (or starts again) later learns the game within 100 ms.
+                let (mut published, mut last, mut at) = (0u64, None, std::time::Instant::now());
+                while bus.wait(core::time::Duration::from_millis(2)) {
+                    let now = operator.game();
+                    if last != Some(now) || at.elapsed() >= REFEREE_REPEAT {
+                        states.send(now)?;
+                        (published, last, at) = (published + 1, Some(now), std::time::Instant::now());
+                    }
+                }
+                println!("game states published {published}");
             }
             Stage::Viewer => {
                 // A viewer node serves whether or not it was given an address.

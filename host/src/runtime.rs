@@ -12,6 +12,7 @@ use crate::{
     brain::{Brain, TickOutput},
     io::{
         camera::SourceError,
+        referee::GameSource,
         sink::{CommandSink, SinkError, SinkReport},
         source::DetectionSource,
     },
@@ -76,8 +77,8 @@ pub struct RunStats {
     pub ticks_unsent: u64,
 }
 
-/// Runs `brain` on every frame of `source` under `game`, its commands into `sink`, until the
-/// source has no more frames; `each` sees every tick's input, the brain that has just ticked on
+/// Runs `brain` on every frame of `source` under the state `game` says at each tick, its
+/// commands into `sink`, until the source has no more frames; `each` sees every tick's input, the brain that has just ticked on
 /// it (its output in [`Brain::output`]) and what the sink did with the commands (its report, or the link error), and stops the loop by returning
 /// [`ControlFlow::Break`] (an operator's Ctrl-C). A frame the source cannot make into detections
 /// ([`SourceError::Frame`]) is skipped and counted, as is a tick the sink's link could not
@@ -86,15 +87,16 @@ pub struct RunStats {
 ///
 /// # Errors
 /// The source failed other than on one frame (a camera gone, a file unreadable).
-pub fn run<S, K>(
+pub fn run<S, G, K>(
     source: &mut S,
     brain: &mut Brain,
-    game: &GameState,
+    game: &mut G,
     sink: &mut K,
     mut each: impl FnMut(&TickInput, &Brain, Result<&SinkReport, &SinkError>) -> ControlFlow<()>,
 ) -> Result<RunStats, LoopError>
 where
     S: DetectionSource + ?Sized,
+    G: GameSource + ?Sized,
     K: CommandSink + ?Sized,
 {
     let mut stats = RunStats::default();
@@ -109,8 +111,8 @@ where
             Err(e) => return Err(e.into()),
         };
         stats.ticks += 1;
-        let input = TickInput { frame, received_s: None, game: *game };
-        let flow = match cycle(brain, &frame, None, game, sink) {
+        let input = TickInput { frame, received_s: None, game: game.game() };
+        let flow = match cycle(brain, &frame, None, &input.game, sink) {
             Ok((_, report)) => each(&input, brain, Ok(&report)),
             Err(e @ SinkError::Link { .. }) => {
                 stats.ticks_unsent += 1;

@@ -262,3 +262,79 @@ fn a_viewer_node_shows_the_brain_nodes_pictures() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_referee_node_publishes_an_operators_calls_and_a_brain_on_the_bus_plays_them() {
+    use proto::msg::{CommandSet, GameCommand, GameState};
+    use std::io::Write;
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = scratch("referee");
+    let prefix = format!("cmunited-referee-{}", std::process::id());
+    let mut referee = Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["-v", "node", "referee", "--bus-prefix", &prefix])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run cmunited node referee");
+    let mut calls = referee.stdin.take().expect("the referee's stdin");
+    let referee = Node(Some(referee));
+    let log = dir.join("brain.mcap");
+    let _ = std::fs::remove_file(&log);
+    let l = log.to_str().expect("path");
+    let brain =
+        node("brain", &prefix, &["--color", "yellow", "--side", "left", "--referee", "bus", "--log", l]);
+    let (bus, _) = Bus::open("test", &prefix).expect("the bus");
+    let frames = bus.publisher::<DetectionFrame>().expect("a publisher of detections");
+    let commands = bus.subscriber::<CommandSet>().expect("a subscriber of commands");
+    let games = bus.subscriber::<GameState>().expect("a subscriber of the game");
+    let moving = |set: &CommandSet| set.commands().iter().any(|c| c.left_m_s != 0.0 || c.right_m_s != 0.0);
+    // Publishes a frame every 5 ms until `until` holds of a command set (or 10 s went by);
+    // the command sets seen.
+    let mut next = 1;
+    let mut play = |until: &dyn Fn(&[CommandSet]) -> bool| {
+        let (deadline, mut seen) = (Instant::now() + Duration::from_secs(10), Vec::new());
+        while Instant::now() < deadline {
+            frames.send(frame(next)).expect("publish");
+            next += 1;
+            std::thread::sleep(Duration::from_millis(5));
+            while let Some(set) = commands.receive().expect("commands") {
+                seen.push(set);
+            }
+            if until(&seen) {
+                break;
+            }
+        }
+        seen
+    };
+    // Until the operator calls, the game is halted: 30 ticks and nothing moves.
+    let halted = play(&|seen| seen.len() >= 30);
+    assert!(halted.len() >= 30, "the brain ticks on the bus");
+    assert!(!halted.iter().any(moving), "halted until the referee says");
+    calls.write_all(b"run\n").expect("a call");
+    calls.flush().expect("flush");
+    assert!(
+        play(&|seen| seen.iter().any(moving)).iter().any(moving),
+        "the team plays once the referee says run"
+    );
+    // The referee publishes its state again and again, so a brain that comes later learns it.
+    while games.receive().expect("game states").is_some() {}
+    std::thread::sleep(Duration::from_millis(250));
+    let mut states = Vec::new();
+    while let Some(g) = games.receive().expect("game states") {
+        states.push(g.command().expect("a game state"));
+    }
+    assert!(states.len() >= 2 && states.iter().all(|&c| c == GameCommand::Running), "{states:?}");
+    let out = stop(brain);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = stop(referee);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // The brain's log has the game as it played it: halted, then running; it replays the same.
+    let logged = LoggedMatch::read(&log).expect("the brain's log");
+    let played: Vec<_> = logged.ticks.iter().map(|t| t.input.game.command().expect("a game")).collect();
+    let first_run = played.iter().position(|&c| c == GameCommand::Running).expect("running in the log");
+    assert!(first_run >= 30 && played[first_run..].iter().all(|&c| c == GameCommand::Running), "{played:?}");
+    assert!(logged.ticks.iter().all(|t| t.input.game.yellow_attacks == 1), "the brain's own side");
+    assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
+    let _ = std::fs::remove_dir_all(&dir);
+}

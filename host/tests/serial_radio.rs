@@ -442,6 +442,16 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(!log.exists(), "no log of a match that never started");
+    // A referee `match` cannot have (the process bus's) is named, before anything opens.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["match", "--camera", camera, "--radio", radio, "--log", log.to_str().expect("path")])
+        .args(["--color", "blue", "--side", "right", "--referee", "bus"])
+        .output()
+        .expect("run cmunited");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("referee `bus`") && err.contains("node referee"), "{err}");
+    assert!(!log.exists() && drain(&mut master, 0).is_empty(), "no log, nothing on the radio");
     // An existing log is never written over, and the radio never opens.
     std::fs::write(&log, "kept").expect("write");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
@@ -516,6 +526,95 @@ fn ctrl_c_ends_a_match_after_the_tick_in_hand_with_its_log_closed_whole() {
     assert!(stdout.contains("ticks 11,"), "{stdout}");
     let logged = LoggedMatch::read(&log).expect("the match's log");
     assert_eq!((logged.ticks.len(), logged.cut_short.as_deref()), (11, None), "closed whole");
+    drop(w);
+    let _ = std::fs::remove_file(&camera);
+    let _ = std::fs::remove_file(&log);
+    let _ = std::fs::remove_file(&link);
+}
+
+#[test]
+fn an_operators_calls_halt_and_start_the_match_at_the_next_tick_and_a_bad_call_is_named() {
+    use host::io::{camera::FrameWriter, log::LoggedMatch};
+    use proto::msg::GameCommand;
+    let _turn = turn();
+    // The camera is a pipe, so that the test says when each frame comes; the operator types
+    // on the match's standard input between frames.
+    let link = scratch("referee");
+    let (camera, log) = (link.with_file_name("camera"), link.with_file_name("match.mcap"));
+    let _ = std::fs::remove_file(&camera);
+    let _ = std::fs::remove_file(&log);
+    assert!(std::process::Command::new("mkfifo").arg(&camera).status().expect("mkfifo").success());
+    let (mut master, _held) = plug_held(&link);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .arg("match")
+        .arg("--camera")
+        .arg(&camera)
+        .arg("--radio")
+        .arg(&link)
+        .args(["--color", "yellow", "--side", "left", "--referee", "operator", "--log"])
+        .arg(&log)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run cmunited");
+    let mut calls = child.stdin.take().expect("the match's stdin");
+    let frames = rendered_frames(13);
+    let mut w = FrameWriter::create(&camera).expect("the camera pipe");
+    let mut tick = |f: &host::vision::OwnedFrame| {
+        w.write(f).expect("a frame");
+        w.flush().expect("flush");
+        assert!(!drain(&mut master, 1).is_empty(), "a command frame for each tick");
+    };
+    // The reader thread takes a line well within this; the tick after it plays the call.
+    let settle = || std::thread::sleep(Duration::from_millis(300));
+    for f in &frames[..4] {
+        tick(f);
+    }
+    calls.write_all(b"run\n").expect("a call");
+    calls.flush().expect("flush");
+    settle();
+    for f in &frames[4..8] {
+        tick(f);
+    }
+    calls.write_all(b"hlat\nhalt\n").expect("calls");
+    calls.flush().expect("flush");
+    settle();
+    for f in &frames[8..12] {
+        tick(f);
+    }
+    let pid = child.id().to_string();
+    assert!(std::process::Command::new("kill").args(["-INT", &pid]).status().expect("kill").success());
+    settle();
+    w.write(&frames[12]).expect("a frame");
+    w.flush().expect("flush");
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while child.try_wait().expect("wait").is_none() {
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("the match did not stop on Ctrl-C");
+        }
+        let _ = drain(&mut master, 0);
+    }
+    let out = child.wait_with_output().expect("finished");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("`hlat` is no referee call"), "the bad call named: {stderr}");
+    let logged = LoggedMatch::read(&log).expect("the match's log");
+    assert_eq!(logged.ticks.len(), 13);
+    let commands: Vec<_> = logged.ticks.iter().map(|t| t.input.game.command().expect("a game")).collect();
+    let want = [[GameCommand::Halt; 4], [GameCommand::Running; 4], [GameCommand::Halt; 4]].concat();
+    assert_eq!(&commands[..12], &want[..], "each call from the next tick on");
+    // Halted, every wheel stands and nothing kicks; running, the team moves.
+    let moving = |t: &host::io::log::LoggedTick| {
+        t.commands
+            .commands()
+            .iter()
+            .any(|c| c.left_m_s != 0.0 || c.right_m_s != 0.0 || c.kick_strength != 0.0)
+    };
+    assert!(logged.ticks[..4].iter().chain(&logged.ticks[8..12]).all(|t| !moving(t)), "halted");
+    assert!(logged.ticks[4..8].iter().any(moving), "running");
+    assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
     drop(w);
     let _ = std::fs::remove_file(&camera);
     let _ = std::fs::remove_file(&log);

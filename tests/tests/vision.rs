@@ -225,13 +225,14 @@ fn the_generic_loop_runs_recorded_frames_through_vision_and_the_brain_into_a_rad
     });
     let mut brain = Brain::default();
     let mut commanded = 0;
-    let stats = runtime::run(&mut source, &mut brain, &GameState::RUNNING, &mut sink, |_, brain, report| {
-        let report = report.expect("the buffer always takes the bytes");
-        assert!(report.rejected.is_empty(), "{report:?}");
-        commanded += brain.output().commands.commands().len();
-        std::ops::ControlFlow::Continue(())
-    })
-    .expect("the loop runs to the end of the file");
+    let stats =
+        runtime::run(&mut source, &mut brain, &mut { GameState::RUNNING }, &mut sink, |_, brain, report| {
+            let report = report.expect("the buffer always takes the bytes");
+            assert!(report.rejected.is_empty(), "{report:?}");
+            commanded += brain.output().commands.commands().len();
+            std::ops::ControlFlow::Continue(())
+        })
+        .expect("the loop runs to the end of the file");
     let _ = std::fs::remove_file(&path);
     assert_eq!((stats.ticks, stats.frames_refused), (30, 1));
     // Every tick sent one frame addressed to our five robots (the scene's yellow ones).

@@ -52,7 +52,7 @@ impl Topic for CommandSet {
     const NAME: &'static str = "commands";
 }
 
-/// (No stage publishes the game state yet: a referee stage will.)
+/// Published by `node referee` (an operator's calls), read by `node brain --referee bus`.
 impl Topic for GameState {
     const NAME: &'static str = "game";
 }

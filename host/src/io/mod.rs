@@ -8,11 +8,14 @@
 //! - [`sink::CommandSink`]: where a tick's commands go (the simulator's radio, the
 //!   [`serial::SerialRadio`]; later other simulators). [`radio::CommandPacker`] makes the proto
 //!   bytes a radio link carries.
+//! - [`referee::GameSource`]: the state of the game (a fixed one, an operator's calls, the
+//!   process bus; the simulator's referee; later the leagues' referees).
 
 pub mod bus;
 pub mod camera;
 pub mod log;
 pub mod radio;
+pub mod referee;
 pub mod serial;
 pub mod sink;
 pub mod source;
