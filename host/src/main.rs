@@ -756,12 +756,22 @@ mod node {
                 let mut radio = host::io::serial::SerialRadio::open(config)?;
                 let bus = open("radio")?;
                 let commands = bus.subscriber()?;
-                tracing::info!("node radio: {prefix}/commands onto {port}");
+                let reports = bus.publisher::<proto::msg::TelemetryReport>()?;
+                tracing::info!(
+                    "node radio: {prefix}/commands onto {port}, what the robots report onto {prefix}/telemetry"
+                );
                 let mut unsent = 0u64;
                 while let Some(set) = commands.next(&bus)? {
-                    if let Err(e) = radio.send(&set) {
-                        tracing::debug!("tick unsent: {e}");
-                        unsent += 1;
+                    match radio.send(&set) {
+                        Ok(report) => {
+                            for t in &report.telemetry {
+                                reports.send(proto::msg::TelemetryReport::new(t))?;
+                            }
+                        }
+                        Err(e) => {
+                            tracing::debug!("tick unsent: {e}");
+                            unsent += 1;
+                        }
                     }
                 }
                 println!("ticks unsent {unsent}; {}", super::radio_summary(&radio));

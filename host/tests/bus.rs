@@ -183,10 +183,33 @@ fn brain_and_radio_run_as_two_processes_and_a_restarted_brain_is_picked_up_again
         latencies[50], latencies[90]
     );
 
+    // A robot reports: the radio stage hears it, the brain stage logs it.
+    let heard =
+        proto::Telemetry { team: 0, robot_id: 1, battery_mv: 7350, hw_errors: 2, ..Default::default() };
+    let mut wire = [0; proto::uplink::MAX_WIRE_LEN];
+    std::io::Write::write_all(&mut robot.master, heard.to_wire(&mut wire)).expect("the robot answers");
+    assert!(robot.publish_until(&frames, &mut next, 20) >= 20, "commands flow on");
+
     let out = stop(second);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let notices = String::from_utf8_lossy(&out.stderr);
     assert!(notices.contains("removed what 1 dead node(s) left behind"), "{notices}");
+    let log_bytes = std::fs::read(&second_log).expect("the log");
+    let telemetry: Vec<serde_json::Value> = mcap::MessageStream::new(&log_bytes)
+        .expect("mcap")
+        .map(|m| m.expect("a message"))
+        .filter(|m| m.channel.topic == "/telemetry")
+        .map(|m| serde_json::from_slice(&m.data).expect("json"))
+        .collect();
+    assert_eq!(telemetry.len(), 1, "the report logged once: {telemetry:?}");
+    assert_eq!(
+        (
+            telemetry[0]["robot_id"].as_u64(),
+            telemetry[0]["battery_mv"].as_u64(),
+            telemetry[0]["hw_errors"].as_u64()
+        ),
+        (Some(1), Some(7350), Some(2))
+    );
     // The brain's log: closed whole on SIGTERM, and it replays with no difference.
     let logged = LoggedMatch::read(&second_log).expect("the restarted brain's log");
     assert!(logged.ticks.len() >= 130 && logged.cut_short.is_none(), "{} ticks", logged.ticks.len());

@@ -508,9 +508,53 @@ impl CommandSet {
     }
 }
 
+/// One robot's report as it crossed the radio (its telemetry frame, CRC and all, without the
+/// COBS framing), for whatever process logs it: plain bytes, checked when read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "bus", derive(ZeroCopySend))]
+#[repr(C)]
+pub struct TelemetryReport {
+    /// The frame, [`crate::uplink::LEN`] bytes.
+    pub frame: [u8; crate::uplink::LEN],
+}
+
+impl TelemetryReport {
+    /// The report of `telemetry`.
+    pub fn new(telemetry: &crate::Telemetry) -> Self {
+        let mut frame = [0; crate::uplink::LEN];
+        telemetry.encode(&mut frame);
+        Self { frame }
+    }
+
+    /// The telemetry it carries, checked (CRC, kind, length, reserved bits).
+    ///
+    /// # Errors
+    /// The bytes are no telemetry frame.
+    pub fn telemetry(&self) -> Result<crate::Telemetry, crate::Error> {
+        crate::Telemetry::decode(&self.frame)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_telemetry_report_carries_the_telemetry_and_a_damaged_one_is_refused() {
+        let t = crate::Telemetry {
+            team: 2,
+            robot_id: 4,
+            battery_mv: 7350,
+            kicker_ready: true,
+            hw_errors: 3,
+            ..Default::default()
+        };
+        let report = TelemetryReport::new(&t);
+        assert_eq!(report.telemetry(), Ok(t));
+        let mut damaged = report;
+        damaged.frame[5] ^= 1;
+        assert!(damaged.telemetry().is_err());
+    }
 
     #[test]
     fn a_frame_from_outside_is_checked() {

@@ -13,7 +13,7 @@ use core::time::Duration;
 use std::fmt::Debug;
 
 use iceoryx2::prelude::*;
-use proto::msg::{CommandSet, DetectionFrame, GameState};
+use proto::msg::{CommandSet, DetectionFrame, GameState, TelemetryReport};
 
 use super::{
     camera::SourceError,
@@ -55,6 +55,12 @@ impl Topic for CommandSet {
 /// Published by `node referee` (an operator's calls), read by `node brain --referee bus`.
 impl Topic for GameState {
     const NAME: &'static str = "game";
+}
+
+/// What the robots reported, published by the radio stage as it hears it; the brain stage's
+/// sink ([`BusCommands`]) hands it to the log.
+impl Topic for TelemetryReport {
+    const NAME: &'static str = "telemetry";
 }
 
 /// What went wrong on the bus.
@@ -332,27 +338,44 @@ impl DetectionSource for BusDetections<'_> {
     }
 }
 
-/// The bus as the brain's command sink: each tick's commands published for the radio stage.
+/// The bus as the brain's command sink: each tick's commands published for the radio stage,
+/// and what the robots reported since the last tick (the radio stage publishes it) in the
+/// tick's report, as a radio in this process would give it.
 #[derive(Debug)]
 pub struct BusCommands {
     commands: Publisher<CommandSet>,
+    telemetry: Subscriber<TelemetryReport>,
 }
 
 impl BusCommands {
-    /// A publisher of commands on `bus`.
+    /// A publisher of commands on `bus`, and a subscriber of the robots' reports.
     ///
     /// # Errors
     /// See [`Bus::publisher`].
     pub fn new(bus: &Bus) -> Result<Self, BusError> {
-        Ok(Self { commands: bus.publisher()? })
+        Ok(Self { commands: bus.publisher()?, telemetry: bus.subscriber()? })
     }
 }
 
 impl CommandSink for BusCommands {
     fn send(&mut self, commands: &CommandSet) -> Result<SinkReport, SinkError> {
-        self.commands
-            .send(*commands)
-            .map(|()| SinkReport::default())
-            .map_err(|e| SinkError::Link { link: "process bus".into(), reason: e.to_string() })
+        let link = |e: BusError| SinkError::Link { link: "process bus".into(), reason: e.to_string() };
+        self.commands.send(*commands).map_err(link)?;
+        let mut report = SinkReport::default();
+        while let Some(heard) = self.telemetry.receive().map_err(link)? {
+            match heard.telemetry() {
+                // The latest of each robot, as the serial radio keeps it.
+                Ok(t) => {
+                    match report.telemetry.iter_mut().find(|o| (o.team, o.robot_id) == (t.team, t.robot_id)) {
+                        Some(old) => *old = t,
+                        None => {
+                            let _ = report.telemetry.push(t);
+                        }
+                    }
+                }
+                Err(e) => tracing::warn!("process bus: a robot's report refused: {e}"),
+            }
+        }
+        Ok(report)
     }
 }
