@@ -542,6 +542,13 @@ impl FieldSetup {
         let (width, height) = (cam.width, cam.height);
         let vision = Vision::new(VisionConfig::default(), &colors, cam).map_err(anyhow::Error::msg)?;
         let device = std::fs::metadata(&camera_path).map(|m| m.file_type().is_char_device()).unwrap_or(false);
+        // A camera device that is not there is said as such, not as a missing frames file.
+        if !camera_path.exists() && camera_path.starts_with("/dev") {
+            anyhow::bail!(
+                "camera {}: no such device (is the camera plugged in? `ls /dev/video*` lists them; a recorded frames file also works)",
+                camera_path.display()
+            );
+        }
         let frames: Box<dyn FrameSource> = if device {
             Box::new(V4l2Camera::open(&camera_path, width, height)?)
         } else {
@@ -578,6 +585,7 @@ where
 {
     let mut brain = host::Brain::new(brain_config);
     let mut log_error = None;
+    let mut last_game = None;
     let ran = host::runtime::run(source, &mut brain, game, sink, |input, brain, sent| {
         // The radio warns once when it goes down and says when it is back; each tick down, a
         // detail.
@@ -588,10 +596,14 @@ where
         // telemetry the radio heard.
         let heard = sent.map_or(&[][..], |r| &r.telemetry[..]);
         let view = host::io::view::FieldView::of(input, brain);
+        // The referee's calls are events too (a change of the game state).
+        let called = (last_game != Some(input.game)).then(|| game_event(&input.game));
+        last_game = Some(input.game);
         if log_error.is_none()
             && let Err(e) = log
                 .tick(input, &view, &brain.output().commands)
                 .and_then(|()| log.telemetry(input.t_s(), heard))
+                .and_then(|()| called.map_or(Ok(()), |text| log.event(input.t_s(), &text)))
         {
             log_error = Some(e);
         }
@@ -608,6 +620,13 @@ where
     }
     println!("log: {}", closed?.display());
     Ok(ran?)
+}
+
+/// A game state as an event of the log: the command, whose restart, the score.
+fn game_event(game: &proto::msg::GameState) -> String {
+    let command = game.command().map_or_else(|e| format!("a bad game state ({e})"), |c| format!("{c:?}"));
+    let team = game.restart_team().map_or(String::new(), |t| format!(" for {t:?}"));
+    format!("referee: {command}{team} ({} : {} yellow : blue)", game.goals_yellow, game.goals_blue)
 }
 
 fn field_match(a: &MatchArgs) -> Result<()> {
@@ -949,10 +968,16 @@ mod play {
             &super::new_log_path(Path::new("logs"), &format!("match-seed{seed}"))?,
             lp.brain.config(),
         )?;
+        // Ctrl-C (or SIGTERM) ends the match after the step in hand, its log closed whole.
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = stop.clone();
+        ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
+            .context("cannot watch for Ctrl-C")?;
+        let stopped = || stop.load(std::sync::atomic::Ordering::Relaxed);
         let mut printed = 0;
-        while !lp.finished() {
+        while !lp.finished() && !stopped() {
             let until = lp.sim.time() + 1.0;
-            while lp.sim.time() + 1e-9 < until && !lp.finished() {
+            while lp.sim.time() + 1e-9 < until && !lp.finished() && !stopped() {
                 let frames = lp.frames;
                 lp.step();
                 if lp.frames != frames
@@ -993,7 +1018,11 @@ mod play {
         let log_path = log.finish()?;
         let wall = started.elapsed().as_secs_f64();
         let [y, b] = lp.score();
-        println!("final score: yellow (us) {y} : {b} blue ({opponent})");
+        if stopped() {
+            println!("stopped at {:.2} s: yellow (us) {y} : {b} blue ({opponent})", lp.sim.time());
+        } else {
+            println!("final score: yellow (us) {y} : {b} blue ({opponent})");
+        }
         println!("log: {}", log_path.display());
         println!(
             "{:.0} s of play in {wall:.2} s of wall time ({:.0}x real time)",

@@ -19,6 +19,8 @@ use host::io::{
 use proto::msg::{BallDetection, DetectionFrame, RobotDetection, TeamColor};
 use serialport::{SerialPort, TTYPort};
 
+mod common;
+
 /// Frame `n` of a scene with our three robots and the ball, exposed `n / 60` s in.
 fn frame(n: u32) -> DetectionFrame {
     let t = f64::from(n) / 60.0;
@@ -155,6 +157,9 @@ fn brain_and_radio_run_as_two_processes_and_a_restarted_brain_is_picked_up_again
         std::thread::sleep(Duration::from_millis(5));
     }
     assert_eq!(robot.frames(), 0, "no brain, no commands");
+    // The dead brain's log reads as far as it got, said to be cut short: no error, no panic.
+    let crashed = LoggedMatch::read(&first_log).expect("a crashed brain's log still reads");
+    assert!(crashed.cut_short.is_some(), "{} ticks, not said to be cut short", crashed.ticks.len());
 
     // A new brain: the radio takes its commands, and what the dead one left is cleaned up.
     let second_log = dir.join("second.mcap");
@@ -359,5 +364,52 @@ fn a_referee_node_publishes_an_operators_calls_and_a_brain_on_the_bus_plays_them
     assert!(first_run >= 30 && played[first_run..].iter().all(|&c| c == GameCommand::Running), "{played:?}");
     assert!(logged.ticks.iter().all(|t| t.input.game.yellow_attacks == 1), "the brain's own side");
     assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_vision_node_publishes_what_it_sees_in_a_recorded_camera_and_stops_at_its_end() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = scratch("vision");
+    let prefix = format!("cmunited-vision-{}", std::process::id());
+    let camera = dir.join("frames.raw");
+    let mut w = host::io::camera::FrameWriter::create(&camera).expect("create");
+    let rendered = common::rendered_frames(120);
+    for f in &rendered {
+        w.write(f).expect("write");
+    }
+    w.finish().expect("flush");
+    // Subscribed first: what is published before a subscriber comes is not kept.
+    let (bus, _) = Bus::open("test", &prefix).expect("the bus");
+    let detections = bus.subscriber::<DetectionFrame>().expect("a subscriber of detections");
+    let mut vision = node("vision", &prefix, &["--camera", camera.to_str().expect("path")]);
+    let (deadline, mut seen) = (Instant::now() + Duration::from_secs(20), Vec::new());
+    loop {
+        while let Some(f) = detections.receive().expect("detections") {
+            seen.push(f);
+        }
+        if vision.child().try_wait().expect("wait").is_some() || Instant::now() > deadline {
+            break;
+        }
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    while let Some(f) = detections.receive().expect("detections") {
+        seen.push(f);
+    }
+    let out = vision.0.take().expect("the node").wait_with_output().expect("its output");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("frames published 120, refused 0"), "stopped at the file's end: {stdout}");
+    // What came: our three robots where they stand, the ball where it lies, in frame order.
+    assert!(!seen.is_empty(), "detections on the bus");
+    assert!(seen.windows(2).all(|p| p[0].frame_number < p[1].frame_number), "in order");
+    for f in &seen {
+        f.check().expect("a good frame");
+        assert_eq!(f.robots().len(), 3, "{f:?}");
+        assert!(
+            f.ball_seen == 1 && (f.ball.x_m - 0.3).abs() < 0.02 && (f.ball.y_m - 0.1).abs() < 0.02,
+            "{f:?}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -65,6 +65,7 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
     assert_eq!(names.get(topics::GAME).map(String::as_str), Some("cmunited.GameState"));
     assert_eq!(names.get(topics::TEAM).map(String::as_str), Some("cmunited.Team"));
     assert_eq!(names.get(topics::FILTER).map(String::as_str), Some("cmunited.Filter"));
+    assert_eq!(names.get(topics::TELEMETRY).map(String::as_str), Some("cmunited.Telemetry"));
     let mut filtered = 0;
     let mut count: BTreeMap<String, usize> = BTreeMap::new();
     let (mut balls, mut actions) = (0, 0);
@@ -75,6 +76,19 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
         if m.channel.topic == topics::SCENE {
             let entities = v["entities"].as_array().expect("entities");
             assert!(entities.iter().all(|e| e["frame_id"] == "field"));
+            // The field in every scene: its walls and goals as one closed line, reaching the
+            // goals' backs, and the halfway line.
+            let field = entities.iter().find(|e| e["id"] == "field").expect("the field");
+            let lines = field["lines"].as_array().expect("lines");
+            assert_eq!(lines.len(), 2, "{field}");
+            let outline = lines[0]["points"].as_array().expect("points");
+            assert_eq!(
+                (outline.len(), outline.first(), outline.last().is_some()),
+                (13, outline.last(), true)
+            );
+            let reach = outline.iter().map(|p| p["x"].as_f64().expect("x").abs()).fold(0.0, f64::max);
+            let f = proto::geom::FieldGeometry::ROBOCUP99;
+            assert!((reach - f64::from(f.half_length() + f.goal_depth)).abs() < 1e-6, "{reach}");
             balls += usize::from(entities.iter().any(|e| e["id"] == "ball"));
             assert!(
                 entities.iter().filter(|e| e["id"].as_str().is_some_and(|s| s.starts_with("ours/"))).count()
@@ -154,6 +168,53 @@ fn play_writes_its_log_under_logs_and_prints_the_path() {
     assert!(
         summary.stats.expect("stats").message_count > 3 * 200,
         "4 s of play at 60 Hz, three messages a frame"
+    );
+    assert!(stdout.lines().any(|l| l.starts_with("final score: yellow (us) ")), "{stdout}");
+    // A foxglove.SceneUpdate for every camera frame the brain took.
+    let mut per_topic: BTreeMap<String, usize> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).expect("messages") {
+        let m = m.expect("a message");
+        *per_topic.entry(m.channel.topic.clone()).or_default() += 1;
+        if m.channel.topic == topics::SCENE {
+            assert_eq!(m.channel.schema.as_ref().map(|s| s.name.as_str()), Some("foxglove.SceneUpdate"));
+        }
+    }
+    let frames = per_topic.get(topics::DETECTIONS).copied().unwrap_or(0);
+    assert!(frames > 200, "{per_topic:?}");
+    assert_eq!(per_topic.get(topics::SCENE).copied(), Some(frames), "{per_topic:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn ctrl_c_ends_play_with_its_log_closed_whole() {
+    let dir = std::env::temp_dir().join(format!("cmunited-play-int-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch");
+    // A match far longer than the test waits.
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["play", "--half-s", "600", "--robots", "2"])
+        .current_dir(&dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run cmunited");
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let pid = child.id().to_string();
+    assert!(std::process::Command::new("kill").args(["-INT", &pid]).status().expect("kill").success());
+    let out = child.wait_with_output().expect("finished");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.lines().any(|l| l.starts_with("stopped at ")), "{stdout}");
+    let line = stdout.lines().find_map(|l| l.strip_prefix("log: ")).expect("the log's path printed");
+    let path = dir.join(line);
+    let bytes = std::fs::read(&path).expect("the log");
+    assert!(mcap::Summary::read(&bytes).expect("a summary").is_some(), "closed whole: a summary");
+    let log = LoggedMatch::read(&path).expect("the log reads back");
+    assert!(
+        log.cut_short.is_none() && !log.ticks.is_empty(),
+        "{} ticks, {:?}",
+        log.ticks.len(),
+        log.cut_short
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

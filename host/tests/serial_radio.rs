@@ -18,6 +18,9 @@ use host::io::{
 use proto::msg::{CommandSet, WheelCommand};
 use serialport::{SerialPort, TTYPort};
 
+mod common;
+use common::rendered_frames;
+
 /// The tests take turns: a pty's master is not closed on exec, so a `cmunited` another test
 /// spawns would inherit it and keep an "unplugged" pty alive.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
@@ -35,7 +38,12 @@ fn plug(link: &Path) -> TTYPort {
 /// [`plug`], also keeping a handle of the slave, so that the pty keeps the bytes written to it
 /// after the radio closes it.
 fn plug_held(link: &Path) -> (TTYPort, TTYPort) {
+    use std::os::fd::AsRawFd;
     let (master, slave) = TTYPort::pair().expect("a pseudo-terminal pair");
+    // A `cmunited` spawned later must not inherit the robot's side: unplugging it would not
+    // close the pty.
+    let cloexec = nix::fcntl::FcntlArg::F_SETFD(nix::fcntl::FdFlag::FD_CLOEXEC);
+    nix::fcntl::fcntl(master.as_raw_fd(), cloexec).expect("close-on-exec");
     let name = slave.name().expect("the slave's path");
     let _ = std::fs::remove_file(link);
     std::os::unix::fs::symlink(&name, link).expect("link to the slave");
@@ -206,6 +214,31 @@ fn a_busy_port_is_a_clear_error_at_the_start() {
         }
         other => panic!("{other:?}"),
     }
+    // So is a `match` on it: the port named, exit non-zero, and no log left.
+    let camera = link.with_file_name("frames.raw");
+    let mut w = host::io::camera::FrameWriter::create(&camera).expect("create");
+    for f in rendered_frames(2) {
+        w.write(&f).expect("write");
+    }
+    w.finish().expect("flush");
+    let log = link.with_file_name("match.mcap");
+    let _ = std::fs::remove_file(&log);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .arg("match")
+        .arg("--camera")
+        .arg(&camera)
+        .arg("--radio")
+        .arg(&link)
+        .arg("--log")
+        .arg(&log)
+        .args(["--color", "yellow", "--side", "left"])
+        .output()
+        .expect("run cmunited");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&link.display().to_string()) && err.to_lowercase().contains("busy"), "{err}");
+    assert!(!log.exists(), "no log of a match that never started");
+    let _ = std::fs::remove_file(&camera);
     let _ = std::fs::remove_file(&link);
 }
 
@@ -288,39 +321,6 @@ fn radio_test_names_a_missing_port() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("/dev/no-such-radio"), "{err}");
-}
-
-/// `n` rendered camera frames of a field with our three yellow robots and the ball.
-fn rendered_frames(n: usize) -> Vec<host::vision::OwnedFrame> {
-    use host::io::camera::FrameSource;
-    use sim::{
-        RobotSetup, Setup, Sim, SimConfig,
-        render::{RenderConfig, Renderer},
-    };
-    let setup = Setup {
-        ball_xy: (0.3, 0.1),
-        ball_velocity: (0.0, 0.0),
-        robots: (0..3u8)
-            .map(|id| RobotSetup {
-                team: proto::msg::TeamColor::Yellow,
-                id,
-                x: -0.6 + 0.4 * f32::from(id),
-                y: -0.3,
-                heading: 0.5,
-            })
-            .collect(),
-    };
-    let mut sim = Sim::new(SimConfig::default(), &setup);
-    sim.enable_rendering(Renderer::new(RenderConfig::default(), &sim.config().field));
-    let mut frames = Vec::new();
-    while frames.len() < n {
-        sim.step();
-        // The simulator is a frame source of its own (its rendered frames).
-        if let Some(own) = FrameSource::next_frame(&mut sim).expect("a rendered frame") {
-            frames.push(own);
-        }
-    }
-    frames
 }
 
 #[test]
@@ -429,6 +429,38 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
         .expect("run cmunited");
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/frames.raw"));
+    assert!(drain(&mut master, 0).is_empty(), "nothing on the radio");
+    // A camera device that is not there is named as a device, and no log is made.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args([
+            "match",
+            "--camera",
+            "/dev/video-not-here",
+            "--radio",
+            radio,
+            "--log",
+            log.to_str().expect("path"),
+        ])
+        .args(["--color", "blue", "--side", "right"])
+        .output()
+        .expect("run cmunited");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("camera /dev/video-not-here: no such device"), "{err}");
+    assert!(!log.exists() && drain(&mut master, 0).is_empty(), "no log, nothing on the radio");
+    // A bad configuration is refused with its key named, before anything opens.
+    let bad = link.with_file_name("bad.toml");
+    std::fs::write(&bad, "[radio]\nbuad = 9600\n").expect("write");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["match", "--config", bad.to_str().expect("path"), "--camera", camera, "--radio", radio])
+        .args(["--color", "blue", "--side", "right", "--log", log.to_str().expect("path")])
+        .output()
+        .expect("run cmunited");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("buad"), "the key named: {err}");
+    assert!(!log.exists() && drain(&mut master, 0).is_empty(), "no log, nothing on the radio");
+    let _ = std::fs::remove_file(&bad);
     // A missing serial port is named, and no log is left behind.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
         .args(["match", "--camera", camera, "--radio", "/no/such/tty", "--log", log.to_str().expect("path")])
@@ -472,131 +504,179 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
     let _ = std::fs::remove_file(&file);
 }
 
+/// A `match` whose camera is a pipe, so that a test says when each frame comes: the process,
+/// the pipe's writer and the log's path; `extra` are more arguments, `calls` pipes its stdin.
+struct PipedMatch {
+    child: std::process::Child,
+    camera: PathBuf,
+    frames: host::io::camera::FrameWriter,
+    log: PathBuf,
+}
+
+impl PipedMatch {
+    fn start(link: &Path, extra: &[&str], calls: bool) -> Self {
+        let (camera, log) = (link.with_file_name("camera"), link.with_file_name("match.mcap"));
+        let _ = std::fs::remove_file(&camera);
+        let _ = std::fs::remove_file(&log);
+        assert!(std::process::Command::new("mkfifo").arg(&camera).status().expect("mkfifo").success());
+        let child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+            .arg("match")
+            .arg("--camera")
+            .arg(&camera)
+            .arg("--radio")
+            .arg(link)
+            .args(["--color", "yellow", "--side", "left"])
+            .args(extra)
+            .arg("--log")
+            .arg(&log)
+            .stdin(if calls { std::process::Stdio::piped() } else { std::process::Stdio::null() })
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("run cmunited");
+        // Opening the pipe waits for the match to open it.
+        let frames = host::io::camera::FrameWriter::create(&camera).expect("the camera pipe");
+        Self { child, camera, frames, log }
+    }
+
+    /// Sends one camera frame.
+    fn frame(&mut self, f: &host::vision::OwnedFrame) {
+        self.frames.write(f).expect("a frame");
+        self.frames.flush().expect("flush");
+    }
+
+    /// Ctrl-C, then `last` (the loop is waiting for a frame: it takes this one, then stops);
+    /// what the match printed, once it ended by itself.
+    fn interrupt(mut self, last: &host::vision::OwnedFrame, master: &mut TTYPort) -> std::process::Output {
+        let pid = self.child.id().to_string();
+        assert!(std::process::Command::new("kill").args(["-INT", &pid]).status().expect("kill").success());
+        std::thread::sleep(Duration::from_millis(200));
+        self.frame(last);
+        let deadline = Instant::now() + Duration::from_secs(10);
+        while self.child.try_wait().expect("wait").is_none() {
+            if Instant::now() > deadline {
+                let _ = self.child.kill();
+                panic!("the match did not stop on Ctrl-C");
+            }
+            let _ = drain(master, 0);
+        }
+        let _ = std::fs::remove_file(&self.camera);
+        self.child.wait_with_output().expect("finished")
+    }
+}
+
 #[test]
 fn ctrl_c_ends_a_match_after_the_tick_in_hand_with_its_log_closed_whole() {
-    use host::io::{camera::FrameWriter, log::LoggedMatch};
+    use host::io::log::LoggedMatch;
     let _turn = turn();
     // The camera is a pipe that never ends: only Ctrl-C stops the loop.
     let link = scratch("ctrl-c");
-    let (camera, log) = (link.with_file_name("camera"), link.with_file_name("match.mcap"));
-    let _ = std::fs::remove_file(&camera);
-    let _ = std::fs::remove_file(&log);
-    let made = std::process::Command::new("mkfifo").arg(&camera).status().expect("mkfifo");
-    assert!(made.success());
     let (mut master, _held) = plug_held(&link);
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
-        .arg("match")
-        .arg("--camera")
-        .arg(&camera)
-        .arg("--radio")
-        .arg(&link)
-        .args(["--color", "yellow", "--side", "left", "--log"])
-        .arg(&log)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("run cmunited");
+    let mut m = PipedMatch::start(&link, &[], false);
+    let log = m.log.clone();
     let frames = rendered_frames(11);
-    // Opening the pipe waits for the match to open it.
-    let mut w = FrameWriter::create(&camera).expect("the camera pipe");
     let mut sent = 0;
     for f in &frames[..10] {
-        w.write(f).expect("a frame");
-        w.flush().expect("flush");
+        m.frame(f);
         sent += drain(&mut master, 1).len();
     }
     assert!(sent > 0, "commands on the radio");
-    let pid = child.id().to_string();
-    assert!(std::process::Command::new("kill").args(["-INT", &pid]).status().expect("kill").success());
-    std::thread::sleep(Duration::from_millis(200));
-    // The loop is waiting for a frame: it takes this one, then stops.
-    w.write(&frames[10]).expect("a frame");
-    w.flush().expect("flush");
-    let deadline = Instant::now() + Duration::from_secs(10);
-    while child.try_wait().expect("wait").is_none() {
-        if Instant::now() > deadline {
-            let _ = child.kill();
-            panic!("the match did not stop on Ctrl-C");
-        }
-        let _ = drain(&mut master, 0);
-    }
-    let out = child.wait_with_output().expect("finished");
+    let out = m.interrupt(&frames[10], &mut master);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("ticks 11,"), "{stdout}");
     let logged = LoggedMatch::read(&log).expect("the match's log");
     assert_eq!((logged.ticks.len(), logged.cut_short.as_deref()), (11, None), "closed whole");
-    drop(w);
-    let _ = std::fs::remove_file(&camera);
     let _ = std::fs::remove_file(&log);
     let _ = std::fs::remove_file(&link);
 }
 
 #[test]
+fn a_radio_unplugged_and_plugged_again_during_a_match_loses_no_tick_of_the_brain() {
+    use host::io::log::LoggedMatch;
+    let _turn = turn();
+    let link = scratch("match-replug");
+    let config = link.with_file_name("host.toml");
+    std::fs::write(&config, "[radio]\nretry_first_s = 0.01\nretry_max_s = 0.04\n").expect("write");
+    let master = plug(&link);
+    let mut m = PipedMatch::start(&link, &["--config", config.to_str().expect("path")], false);
+    let log = m.log.clone();
+    let frames = rendered_frames(13);
+    let mut master = Some(master);
+    for (i, f) in frames[..12].iter().enumerate() {
+        if i == 4 {
+            // Unplugged: the dongle's side goes, and its device with it.
+            drop(master.take());
+            let _ = std::fs::remove_file(&link);
+        }
+        if i == 8 {
+            // Plugged in again: a new device behind the same link, found within the back-off.
+            master = Some(plug(&link));
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        m.frame(f);
+        match &mut master {
+            Some(port) => assert!(!drain(port, 1).is_empty(), "frame {i}: a command frame on the radio"),
+            None => std::thread::sleep(Duration::from_millis(50)),
+        }
+    }
+    let mut port = master.expect("plugged");
+    let out = m.interrupt(&frames[12], &mut port);
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{stderr}");
+    // Every frame made a tick of the brain, and the log has them all; the ticks while it was
+    // out were counted, and the radio said so, naming its port.
+    let unsent: u64 = stdout
+        .split("ticks unsent ")
+        .nth(1)
+        .and_then(|r| r.split(|c: char| !c.is_ascii_digit()).next())
+        .and_then(|n| n.parse().ok())
+        .expect("the unsent ticks printed");
+    assert!(stdout.contains("ticks 13, frames refused 0,") && (3..=4).contains(&unsent), "{stdout}");
+    assert!(stdout.contains("reconnects 1"), "{stdout}");
+    assert!(stderr.contains(&link.display().to_string()), "the radio's warning names its port: {stderr}");
+    let logged = LoggedMatch::read(&log).expect("the match's log");
+    assert_eq!((logged.ticks.len(), logged.cut_short.as_deref()), (13, None));
+    assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
+    let _ = std::fs::remove_file(&log);
+    let _ = std::fs::remove_file(&config);
+    let _ = std::fs::remove_file(&link);
+}
+
+#[test]
 fn an_operators_calls_halt_and_start_the_match_at_the_next_tick_and_a_bad_call_is_named() {
-    use host::io::{camera::FrameWriter, log::LoggedMatch};
+    use host::io::log::LoggedMatch;
     use proto::msg::GameCommand;
     let _turn = turn();
-    // The camera is a pipe, so that the test says when each frame comes; the operator types
-    // on the match's standard input between frames.
+    // The operator types on the match's standard input between frames.
     let link = scratch("referee");
-    let (camera, log) = (link.with_file_name("camera"), link.with_file_name("match.mcap"));
-    let _ = std::fs::remove_file(&camera);
-    let _ = std::fs::remove_file(&log);
-    assert!(std::process::Command::new("mkfifo").arg(&camera).status().expect("mkfifo").success());
     let (mut master, _held) = plug_held(&link);
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
-        .arg("match")
-        .arg("--camera")
-        .arg(&camera)
-        .arg("--radio")
-        .arg(&link)
-        .args(["--color", "yellow", "--side", "left", "--referee", "operator", "--log"])
-        .arg(&log)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("run cmunited");
-    let mut calls = child.stdin.take().expect("the match's stdin");
+    let mut m = PipedMatch::start(&link, &["--referee", "operator"], true);
+    let log = m.log.clone();
+    let mut calls = m.child.stdin.take().expect("the match's stdin");
     let frames = rendered_frames(13);
-    let mut w = FrameWriter::create(&camera).expect("the camera pipe");
-    let mut tick = |f: &host::vision::OwnedFrame| {
-        w.write(f).expect("a frame");
-        w.flush().expect("flush");
+    let mut tick = |m: &mut PipedMatch, f: &host::vision::OwnedFrame| {
+        m.frame(f);
         assert!(!drain(&mut master, 1).is_empty(), "a command frame for each tick");
     };
     // The reader thread takes a line well within this; the tick after it plays the call.
     let settle = || std::thread::sleep(Duration::from_millis(300));
     for f in &frames[..4] {
-        tick(f);
+        tick(&mut m, f);
     }
     calls.write_all(b"run\n").expect("a call");
     calls.flush().expect("flush");
     settle();
     for f in &frames[4..8] {
-        tick(f);
+        tick(&mut m, f);
     }
     calls.write_all(b"hlat\nhalt\n").expect("calls");
     calls.flush().expect("flush");
     settle();
     for f in &frames[8..12] {
-        tick(f);
+        tick(&mut m, f);
     }
-    let pid = child.id().to_string();
-    assert!(std::process::Command::new("kill").args(["-INT", &pid]).status().expect("kill").success());
-    settle();
-    w.write(&frames[12]).expect("a frame");
-    w.flush().expect("flush");
-    let deadline = Instant::now() + Duration::from_secs(10);
-    while child.try_wait().expect("wait").is_none() {
-        if Instant::now() > deadline {
-            let _ = child.kill();
-            panic!("the match did not stop on Ctrl-C");
-        }
-        let _ = drain(&mut master, 0);
-    }
-    let out = child.wait_with_output().expect("finished");
+    let out = m.interrupt(&frames[12], &mut master);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     assert!(stderr.contains("`hlat` is no referee call"), "the bad call named: {stderr}");
@@ -615,8 +695,19 @@ fn an_operators_calls_halt_and_start_the_match_at_the_next_tick_and_a_bad_call_i
     assert!(logged.ticks[..4].iter().chain(&logged.ticks[8..12]).all(|t| !moving(t)), "halted");
     assert!(logged.ticks[4..8].iter().any(moving), "running");
     assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
-    drop(w);
-    let _ = std::fs::remove_file(&camera);
+    // Each call an event of the log (`foxglove.Log`).
+    let bytes = std::fs::read(&log).expect("the log");
+    let events: Vec<String> = mcap::MessageStream::new(&bytes)
+        .expect("mcap")
+        .map(|m| m.expect("a message"))
+        .filter(|m| m.channel.topic == "/events")
+        .map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).expect("json")["message"].to_string())
+        .collect();
+    assert_eq!(events.len(), 3, "{events:?}");
+    assert!(
+        events[0].contains("Halt") && events[1].contains("Running") && events[2].contains("Halt"),
+        "{events:?}"
+    );
     let _ = std::fs::remove_file(&log);
     let _ = std::fs::remove_file(&link);
 }

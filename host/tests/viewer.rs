@@ -173,12 +173,13 @@ fn a_screenshot_shows_the_ball_and_the_robots_where_the_state_puts_them() {
     let log = dir.join(log);
     let scene = scene(&log, seq);
     let entities = scene["entities"].as_array().expect("entities");
-    // Every entity's place on the screen in a scene, by id.
+    // Every moving entity's place on the screen in a scene, by id (the field stands still).
     let places = |s: &serde_json::Value| -> std::collections::BTreeMap<String, (f64, f64)> {
         s["entities"]
             .as_array()
             .expect("entities")
             .iter()
+            .filter(|e| e["id"] != "field")
             .map(|e| {
                 let kind = if e["id"] == "ball" { "spheres" } else { "cubes" };
                 (e["id"].as_str().expect("id").to_string(), position(e, kind))

@@ -228,6 +228,8 @@ pub struct MatchLog {
     channels: [u16; 8],
     sequence: u32,
     last_game: Option<GameState>,
+    /// The field the scene draws (the brain's).
+    field: proto::geom::FieldGeometry,
 }
 
 impl std::fmt::Debug for MatchLog {
@@ -320,7 +322,14 @@ impl MatchLog {
         ]);
         w.write_metadata(&mcap::records::Metadata { name: topics::BRAIN_METADATA.into(), metadata })
             .map_err(|e| io(&e))?;
-        Ok(Self { path: path.into(), writer: Some(w), channels, sequence: 0, last_game: None })
+        Ok(Self {
+            path: path.into(),
+            writer: Some(w),
+            channels,
+            sequence: 0,
+            last_game: None,
+            field: brain.field,
+        })
     }
 
     /// Where the log is.
@@ -361,7 +370,7 @@ impl MatchLog {
             self.last_game = Some(input.game);
         }
         self.write(Channel::Detections, t, &DetectionsMsg::of(&input.frame, input.received_s))?;
-        self.write(Channel::Scene, t, &scene(view))?;
+        self.write(Channel::Scene, t, &scene(view, &self.field))?;
         self.write(Channel::Team, t, &json!({ "roles": view.ours.iter().filter_map(|r| r.role.map(|role| json!({ "id": r.id, "role": role }))).collect::<Vec<_>>(),
                                               "action": view.action, "places": view.places }))?;
         self.write(
@@ -415,9 +424,11 @@ impl MatchLog {
     }
 }
 
-/// `view` as a `foxglove.SceneUpdate` in the frame `field`: robots as cubes (ours with their id
-/// and role above them), the ball as a sphere and its predicted path as a line.
-fn scene(view: &FieldView) -> Value {
+/// `view` as a `foxglove.SceneUpdate` in the frame `field`: the field's walls, goals and halfway
+/// line as lines, robots as cubes (ours with their id and role above them), the ball as a
+/// sphere and its predicted path as a line. The field is in every message, so a reader that
+/// starts anywhere in the log draws it.
+fn scene(view: &FieldView, field: &proto::geom::FieldGeometry) -> Value {
     let ts = stamp(view.t_s);
     let yellow = json!({ "r": 1.0, "g": 0.85, "b": 0.1, "a": 1.0 });
     let blue = json!({ "r": 0.15, "g": 0.35, "b": 1.0, "a": 1.0 });
@@ -435,7 +446,33 @@ fn scene(view: &FieldView) -> Value {
     };
     let (side, height) = (view.robot.half_size_m * 2.0, view.robot.height_m);
     let size = json!({ "x": side, "y": side, "z": height });
-    let mut entities: Vec<Value> = view
+    // The walls round the playing area and each goal, and the halfway line.
+    let (l, w, g, d) = (field.half_length(), field.half_width(), field.half_goal(), field.goal_depth);
+    let outline: Vec<Value> = [
+        (-l, -w),
+        (l, -w),
+        (l, -g),
+        (l + d, -g),
+        (l + d, g),
+        (l, g),
+        (l, w),
+        (-l, w),
+        (-l, g),
+        (-l - d, g),
+        (-l - d, -g),
+        (-l, -g),
+        (-l, -w),
+    ]
+    .iter()
+    .map(|&(x, y)| json!({ "x": x, "y": y, "z": 0.0 }))
+    .collect();
+    let halfway = vec![json!({ "x": 0.0, "y": -w, "z": 0.0 }), json!({ "x": 0.0, "y": w, "z": 0.0 })];
+    let field_lines = [(0, outline), (1, halfway)].map(|(kind, points)| {
+        json!({ "type": kind, "pose": pose(0.0, 0.0, 0.0, 0.0), "thickness": 0.01, "scale_invariant": false,
+                "points": points, "color": white, "colors": [], "indices": [] })
+    });
+    let mut entities: Vec<Value> = vec![entity("field".into(), vec![], vec![], field_lines.to_vec(), vec![])];
+    entities.extend(view
         .ours
         .iter()
         .map(|r| {
@@ -446,8 +483,7 @@ fn scene(view: &FieldView) -> Value {
             let label = json!({ "pose": pose(r.x, r.y, 0.2, 0.0), "billboard": true, "font_size": 14.0,
                                 "scale_invariant": true, "color": white, "text": format!("{} {role}", r.id) });
             entity(format!("ours/{}", r.id), vec![cube], vec![], vec![], vec![label])
-        })
-        .collect();
+        }));
     entities.extend(view.theirs.iter().enumerate().map(|(i, p)| {
         let cube = json!({ "pose": pose(p[0], p[1], height / 2.0, 0.0), "size": size, "color": theirs });
         entity(format!("theirs/{i}"), vec![cube], vec![], vec![], vec![])
