@@ -413,3 +413,17 @@ fn a_vision_node_publishes_what_it_sees_in_a_recorded_camera_and_stops_at_its_en
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn two_stacks_under_other_prefixes_do_not_meet() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let (a, _) = Bus::open("stack-a", &format!("cmunited-a-{}", std::process::id())).expect("bus a");
+    let (b, _) = Bus::open("stack-b", &format!("cmunited-b-{}", std::process::id())).expect("bus b");
+    let on_a = a.subscriber::<DetectionFrame>().expect("a subscriber on a");
+    let on_b = b.subscriber::<DetectionFrame>().expect("a subscriber on b");
+    let to_a = a.publisher::<DetectionFrame>().expect("a publisher on a");
+    to_a.send(frame(7)).expect("publish");
+    std::thread::sleep(Duration::from_millis(20));
+    assert_eq!(on_a.receive().expect("a").map(|f| f.frame_number), Some(7), "its own stack hears it");
+    assert_eq!(on_b.receive().expect("b"), None, "the other stack does not");
+}

@@ -73,6 +73,37 @@ fn a_logged_match_reads_back_with_a_scene_per_frame() {
         let m = m.expect("a message");
         assert_eq!(m.channel.message_encoding, "json");
         let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
+        // The schema describes the message: every field it has, of the type it says.
+        let schema = m.channel.schema.as_ref().expect("a schema");
+        assert_eq!(schema.encoding, "jsonschema");
+        let schema: serde_json::Value = serde_json::from_slice(&schema.data).expect("a JSON schema");
+        let fields = v.as_object().expect("an object");
+        let properties = schema["properties"].as_object().expect("properties");
+        assert_eq!(fields.len(), properties.len(), "{}: {v}", m.channel.topic);
+        for (key, value) in fields {
+            let ty = &properties
+                .get(key)
+                .unwrap_or_else(|| panic!("{}: no `{key}` in its schema", m.channel.topic))["type"];
+            let types: Vec<&str> = match ty {
+                serde_json::Value::Array(a) => a.iter().filter_map(serde_json::Value::as_str).collect(),
+                t => vec![t.as_str().expect("a type")],
+            };
+            let is = match value {
+                serde_json::Value::Null => "null",
+                serde_json::Value::Bool(_) => "boolean",
+                serde_json::Value::Number(n) if n.is_u64() || n.is_i64() => "integer",
+                serde_json::Value::Number(_) => "number",
+                serde_json::Value::String(_) => "string",
+                serde_json::Value::Array(_) => "array",
+                serde_json::Value::Object(_) => "object",
+            };
+            // A whole number is a number too.
+            assert!(
+                types.contains(&is) || (is == "integer" && types.contains(&"number")),
+                "{}: `{key}` is {is}, its schema says {ty}",
+                m.channel.topic
+            );
+        }
         if m.channel.topic == topics::SCENE {
             let entities = v["entities"].as_array().expect("entities");
             assert!(entities.iter().all(|e| e["frame_id"] == "field"));

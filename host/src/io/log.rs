@@ -238,14 +238,25 @@ impl std::fmt::Debug for MatchLog {
     }
 }
 
-/// A JSON schema that names the fields a message carries (Foxglove picks its panels by the
-/// schema's name; the fields are described for other readers).
-fn schema(title: &str, fields: &[&str]) -> Vec<u8> {
-    let properties: serde_json::Map<String, Value> =
-        fields.iter().map(|f| ((*f).into(), json!({}))).collect();
-    json!({ "$schema": "https://json-schema.org/draft/2020-12/schema", "title": title, "type": "object", "properties": properties })
-        .to_string()
-        .into_bytes()
+/// A JSON schema of a message: its fields and each one's JSON type (`"number"`, `"integer"`,
+/// `"boolean"`, `"string"`, `"object"`, `"array"`; `"x|null"` for a field that may be null).
+/// Foxglove picks its panels by the schema's name; the fields are described for other readers.
+fn schema(title: &str, fields: &[(&str, &str)]) -> Vec<u8> {
+    let properties: serde_json::Map<String, Value> = fields
+        .iter()
+        .map(|&(f, ty)| {
+            let ty = match ty.split_once('|') {
+                Some((a, b)) => json!([a, b]),
+                None => json!(ty),
+            };
+            (f.into(), json!({ "type": ty }))
+        })
+        .collect();
+    let required: Vec<&str> = fields.iter().map(|(f, _)| *f).collect();
+    json!({ "$schema": "https://json-schema.org/draft/2020-12/schema", "title": title, "type": "object",
+            "properties": properties, "required": required })
+    .to_string()
+    .into_bytes()
 }
 
 fn stamp(t_s: f64) -> Value {
@@ -277,43 +288,76 @@ impl MatchLog {
             .profile("")
             .create(BufWriter::new(file))
             .map_err(|e| io(&e))?;
-        let mut channel = |topic: &str, name: &str, fields: &[&str]| -> Result<u16, LogError> {
+        let mut channel = |topic: &str, name: &str, fields: &[(&str, &str)]| -> Result<u16, LogError> {
             let id = w.add_schema(name, "jsonschema", &schema(name, fields)).map_err(|e| io(&e))?;
             w.add_channel(id, topic, "json", &BTreeMap::new()).map_err(|e| io(&e))
         };
+        let (number, integer, array, object) = ("number", "integer", "array", "object");
         let channels = [
             channel(
                 topics::DETECTIONS,
                 "cmunited.DetectionFrame",
-                &["t_capture_s", "frame", "ball", "robots"],
+                &[
+                    ("t_capture_s", number),
+                    ("frame", integer),
+                    ("received_s", "number|null"),
+                    ("ball", "object|null"),
+                    ("robots", array),
+                ],
             )?,
-            channel(topics::SCENE, "foxglove.SceneUpdate", &["deletions", "entities"])?,
-            channel(topics::COMMANDS, "cmunited.CommandSet", &["t_s", "commands"])?,
+            channel(topics::SCENE, "foxglove.SceneUpdate", &[("deletions", array), ("entities", array)])?,
+            channel(topics::COMMANDS, "cmunited.CommandSet", &[("t_s", number), ("commands", array)])?,
             channel(
                 topics::EVENTS,
                 "foxglove.Log",
-                &["timestamp", "level", "message", "name", "file", "line"],
+                &[
+                    ("timestamp", object),
+                    ("level", integer),
+                    ("message", "string"),
+                    ("name", "string"),
+                    ("file", "string"),
+                    ("line", integer),
+                ],
             )?,
             channel(
                 topics::GAME,
                 "cmunited.GameState",
-                &["command", "goals_yellow", "goals_blue", "yellow_attacks", "for_team"],
+                &[
+                    ("command", integer),
+                    ("goals_yellow", integer),
+                    ("goals_blue", integer),
+                    ("yellow_attacks", integer),
+                    ("for_team", integer),
+                ],
             )?,
-            channel(topics::TEAM, "cmunited.Team", &["roles", "action", "places"])?,
+            channel(
+                topics::TEAM,
+                "cmunited.Team",
+                &[("roles", array), ("action", "object|null"), ("places", array)],
+            )?,
             channel(
                 topics::TELEMETRY,
                 "cmunited.Telemetry",
                 &[
-                    "robot_id",
-                    "battery_mv",
-                    "kicker_ready",
-                    "last_seq",
-                    "frames_accepted",
-                    "frames_rejected",
-                    "hw_errors",
+                    ("robot_id", integer),
+                    ("battery_mv", integer),
+                    ("kicker_ready", "boolean"),
+                    ("last_seq", integer),
+                    ("frames_accepted", integer),
+                    ("frames_rejected", integer),
+                    ("hw_errors", integer),
                 ],
             )?,
-            channel(topics::FILTER, "cmunited.Filter", &["ball_filter", "ball", "ball_velocity", "ours"])?,
+            channel(
+                topics::FILTER,
+                "cmunited.Filter",
+                &[
+                    ("ball_filter", "object|null"),
+                    ("ball", "array|null"),
+                    ("ball_velocity", array),
+                    ("ours", array),
+                ],
+            )?,
         ];
         let config = brain.to_toml().map_err(|e| io(&e))?;
         let metadata = BTreeMap::from([
