@@ -13,6 +13,7 @@
 
 pub mod bus;
 pub mod camera;
+pub mod firasim;
 pub mod log;
 pub mod radio;
 pub mod referee;
