@@ -90,6 +90,15 @@ enum Command {
     /// as it reads) → vision → brain → serial radio, one command frame per frame, the match
     /// logged; Ctrl-C ends it after the tick in hand, the log closed whole.
     Match(MatchArgs),
+    /// Play in FIRASim, the Very Small Size league's simulator (or anything speaking its
+    /// protocol, `sim-server` too): its `Environment` in (UDP, multicast by default) → brain →
+    /// its `Commands` out, wheel speeds in rad/s, one packet a frame; the match logged; Ctrl-C
+    /// ends it.
+    Firasim(FirasimArgs),
+    /// Our simulator as a FIRASim server: `Environment` published each camera frame (60 Hz),
+    /// `Packet`s taken (wheel speeds through our radio model and the robots' firmware; ball and
+    /// robot replacements). Ctrl-C ends it.
+    SimServer(SimServerArgs),
     /// One stage of `match` as its own process on the process bus (iceoryx2, services named
     /// `<bus-prefix>/detections`, `/commands`): `vision` (camera → detections), `brain`
     /// (detections → commands, the match logged), `radio` (commands → serial radio). Each takes
@@ -200,6 +209,60 @@ struct MatchArgs {
     referee: Option<host::io::referee::RefereeKind>,
     #[command(flatten)]
     viewer: ViewerArgs,
+}
+
+/// `firasim`'s options.
+#[derive(Debug, Clone, clap::Args)]
+struct FirasimArgs {
+    /// Our colour (FIRASim's yellow defends +x, blue −x).
+    #[arg(long, value_enum)]
+    color: Color,
+    /// Where FIRASim publishes its `Environment` (a multicast group is joined).
+    #[arg(long, default_value = host::io::firasim::VISION_ADDR)]
+    vision: std::net::SocketAddr,
+    /// FIRASim's command port.
+    #[arg(long, default_value = host::io::firasim::COMMAND_ADDR)]
+    command: std::net::SocketAddr,
+    /// The field: vss3 or vss5 (its robots a team: 3 or 5).
+    #[arg(long, default_value = "vss3")]
+    preset: String,
+    /// The brain's configuration (TOML; `[robot]` defaults to FIRASim's VSS robot).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// The match log to write (never over an existing file); default `logs/firasim-<ms>.mcap`.
+    #[arg(long)]
+    log: Option<PathBuf>,
+}
+
+/// `sim-server`'s options.
+#[derive(Debug, Clone, clap::Args)]
+struct SimServerArgs {
+    /// The field: vss3 or vss5 (3 or 5 robots a team).
+    #[arg(long, default_value = "vss3")]
+    preset: String,
+    /// One of the simulator's teams driving one colour (idle, chaser, wall), or none: both
+    /// colours from outside.
+    #[arg(long, default_value = "none")]
+    opponent: String,
+    /// The colour the simulator's team drives.
+    #[arg(long, value_enum, default_value = "blue")]
+    opponent_color: Color,
+    /// Where the `Environment`s go.
+    #[arg(long, default_value = host::io::firasim::VISION_ADDR)]
+    vision: std::net::SocketAddr,
+    /// Where `Packet`s are taken (all interfaces, FIRASim's port, by default).
+    #[arg(long, default_value = "0.0.0.0:20011")]
+    command: std::net::SocketAddr,
+    /// Step as fast as the clients answer (each frame waits for every outside colour's
+    /// commands, at most 0.5 s) instead of at real time.
+    #[arg(long)]
+    lockstep: bool,
+    /// Simulated seconds to run (default: until Ctrl-C).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Seed of every random draw in the simulator.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
 }
 
 /// The live viewer's options (`play`, `match`, `node viewer`).
@@ -368,6 +431,8 @@ fn main() -> Result<()> {
             radio_test(&port, robot, baud, link, speed, kick)
         }
         Command::Match(args) => field_match(&args),
+        Command::Firasim(args) => firasim_client(&args),
+        Command::SimServer(args) => play::sim_server(&args),
         Command::Node { stage, bus_prefix, args } => node::run(stage, &bus_prefix, &args),
         Command::Config { print, check } => {
             let config = match check {
@@ -672,6 +737,57 @@ fn field_match(a: &MatchArgs) -> Result<()> {
         stats.frames_refused,
         stats.ticks_unsent,
         radio_summary(&radio)
+    );
+    Ok(())
+}
+
+/// The field preset `name` and its robots a team (vss3: 3, vss5: 5, robocup99: 5).
+fn vss_preset(name: &str) -> Result<(proto::geom::FieldGeometry, u8)> {
+    let field = proto::geom::FieldGeometry::preset(name)
+        .ok_or_else(|| anyhow::anyhow!("--preset {name}: expected vss3 or vss5"))?;
+    Ok((field, if name == "vss3" { 3 } else { 5 }))
+}
+
+fn firasim_client(a: &FirasimArgs) -> Result<()> {
+    use host::io::firasim::{FiraCommands, FiraVision, WHEEL_RADIUS_M};
+    use proto::msg::TeamColor;
+    let (field, robots) = vss_preset(&a.preset)?;
+    let file = match &a.config {
+        Some(p) => host::config::HostConfig::load(p).map_err(anyhow::Error::msg)?,
+        None => host::config::HostConfig::default(),
+    };
+    let team = if a.color == Color::Yellow { TeamColor::Yellow } else { TeamColor::Blue };
+    let mut brain_config = file.brain;
+    brain_config.team = team;
+    brain_config.field = field;
+    if a.config.is_none() {
+        brain_config.robot = proto::geom::RobotModel::VSS;
+    }
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
+        .context("cannot watch for Ctrl-C")?;
+    let mut source = FiraVision::open(a.vision, field, robots)?.with_stop(stop.clone());
+    let mut sink = FiraCommands::open(a.command, team, WHEEL_RADIUS_M)?;
+    let path = match &a.log {
+        Some(p) => p.clone(),
+        None => new_log_path(&file.field_match.log_dir, "firasim")?,
+    };
+    let log = host::io::log::MatchLog::create(&path, &brain_config)?;
+    tracing::info!(
+        "firasim: {team:?} on {}, Environment from {}, commands to {}",
+        a.preset,
+        a.vision,
+        a.command
+    );
+    // FIRASim has no referee: play runs throughout, yellow attacking −x.
+    let mut game = proto::msg::GameState::new(proto::msg::GameCommand::Running, -1.0);
+    let stats = play_logged(&mut source, &mut sink, brain_config, &mut game, log, |_| {}, &stop)?;
+    let v = source.stats();
+    let g = source.game();
+    println!(
+        "ticks {}, Environments {} (refused {}); score yellow {} : {} blue",
+        stats.ticks, v.frames, v.refused, g.goals_yellow, g.goals_blue
     );
     Ok(())
 }
@@ -1114,6 +1230,58 @@ mod play {
         Ok(())
     }
 
+    pub fn sim_server(a: &super::SimServerArgs) -> Result<()> {
+        use host::simulation::sim_server::{Pace, ServerConfig, SimServer};
+        let (field, robots) = super::vss_preset(&a.preset)?;
+        let opponent = match a.opponent.as_str() {
+            "none" => None,
+            name => {
+                let kind = Opponent::from_name(name).ok_or_else(|| {
+                    anyhow::anyhow!("--opponent {name}: expected idle, chaser, wall or none")
+                })?;
+                let team = if a.opponent_color == super::Color::Yellow {
+                    proto::msg::TeamColor::Yellow
+                } else {
+                    proto::msg::TeamColor::Blue
+                };
+                Some((kind, team))
+            }
+        };
+        if let Some(d) = a.duration {
+            ensure!(d.is_finite() && d > 0.0, "--duration {d}: expected a time above 0 s");
+        }
+        let config = ServerConfig {
+            field,
+            robots,
+            opponent,
+            vision: a.vision,
+            command: a.command,
+            pace: if a.lockstep { Pace::Lockstep } else { Pace::RealTime },
+            duration_s: a.duration,
+            seed: a.seed,
+        };
+        let mut server = SimServer::open(config).with_context(|| format!("sim-server on {}", a.command))?;
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = stop.clone();
+        ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
+            .context("cannot watch for Ctrl-C")?;
+        tracing::info!("sim-server: {} on {}, Environment to {}", a.preset, a.command, a.vision);
+        let started = Instant::now();
+        let s = server.run(&stop)?;
+        let wall = started.elapsed().as_secs_f64();
+        println!(
+            "frames {}, packets {}, refused {}; goals yellow {} : {} blue; {:.1} s simulated in {wall:.2} s ({:.1}x real time)",
+            s.frames,
+            s.packets,
+            s.refused,
+            s.goals[0],
+            s.goals[1],
+            server.time(),
+            server.time() / wall
+        );
+        Ok(())
+    }
+
     pub fn tournament(a: &super::TournamentArgs) -> Result<()> {
         use host::simulation::tournament::{Side, TournamentConfig};
         let side = |flag: &str, name: &str| Side::parse(name).map_err(|e| anyhow::anyhow!("--{flag}: {e}"));
@@ -1249,6 +1417,9 @@ mod play {
         bail!(NO_SIM)
     }
     pub fn merge(_: &[std::path::PathBuf], _: bool, _: Option<&Path>) -> Result<()> {
+        bail!(NO_SIM)
+    }
+    pub fn sim_server(_: &super::SimServerArgs) -> Result<()> {
         bail!(NO_SIM)
     }
 }

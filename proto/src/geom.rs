@@ -45,6 +45,19 @@ impl RobotModel {
         kick_speed_m_s: 3.5,
     };
 
+    /// The Very Small Size league's robot as FIRASim simulates it (robocin/FIRASim
+    /// `config/Parsian.ini`): a 7.5 cm cube, wheels 8.0 cm apart (their centres at the body's
+    /// sides plus half a wheel's 5 mm), 5.6 cm tall. The motor lag is ours (FIRASim gives a
+    /// torque limit, not a lag). It has no kicker: `kick_speed_m_s` is the speed a ball leaves
+    /// a robot driving through it at full speed.
+    pub const VSS: Self = Self {
+        half_size_m: 0.0375,
+        half_track_m: 0.040,
+        height_m: 0.056,
+        motor_time_constant_s: 0.08,
+        kick_speed_m_s: 1.2,
+    };
+
     /// Radius of the circle round the centre that holds the body (the corners), m.
     pub fn radius_m(&self) -> f32 {
         self.half_size_m * core::f32::consts::SQRT_2

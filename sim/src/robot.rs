@@ -47,6 +47,11 @@ fn axes(body: &RigidBody) -> (Vector, Vector) {
 }
 
 impl RobotParams {
+    /// The VSS robot of FIRASim ([`RobotModel::VSS`]): 0.15 kg (a 0.120 kg body and two
+    /// 0.015 kg wheels), 1.2 m/s at the wheels with no load (440 rpm of a 26 mm wheel).
+    pub const VSS: Self =
+        Self { model: RobotModel::VSS, mass: 0.15, no_load_speed: 1.2, stiction_duty: 0.08, friction: 0.8 };
+
     /// The wheel speed a motor settles at, m/s: zero below the stiction duty, linear above it
     /// up to the no-load speed; braked is zero; coasting has none (`None`: no motor force).
     pub fn steady_speed(&self, bridge: Bridge) -> Option<f32> {

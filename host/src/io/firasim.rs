@@ -382,7 +382,8 @@ pub fn receiver(addr: SocketAddr) -> Result<UdpSocket, std::io::Error> {
 /// # Errors
 /// No socket could be made.
 pub fn sender(to: SocketAddr) -> Result<UdpSocket, std::io::Error> {
-    let from: SocketAddr = if to.is_ipv4() { "0.0.0.0:0" } else { "[::]:0" }.parse().map_err(std::io::Error::other)?;
+    let from: SocketAddr =
+        if to.is_ipv4() { "0.0.0.0:0" } else { "[::]:0" }.parse().map_err(std::io::Error::other)?;
     let socket = UdpSocket::bind(from)?;
     if to.ip().is_multicast() {
         socket.set_multicast_loop_v4(true)?;
@@ -420,7 +421,10 @@ impl FiraVision {
     /// # Errors
     /// The address cannot be bound (named).
     pub fn open(addr: SocketAddr, field: FieldGeometry, robots: u8) -> Result<Self, SourceError> {
-        let failed = |e: std::io::Error| SourceError::Capture { device: format!("FIRASim vision {addr}").into(), reason: e.to_string() };
+        let failed = |e: std::io::Error| SourceError::Capture {
+            device: format!("FIRASim vision {addr}").into(),
+            reason: e.to_string(),
+        };
         let socket = receiver(addr).map_err(failed)?;
         socket.set_read_timeout(Some(Duration::from_millis(50))).map_err(failed)?;
         Ok(Self {
@@ -465,8 +469,23 @@ impl DetectionSource for FiraVision {
             }
             let n = match self.socket.recv(&mut self.buf) {
                 Ok(n) => n,
-                Err(e) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => continue,
-                Err(e) => return Err(SourceError::Capture { device: "FIRASim vision".into(), reason: e.to_string() }),
+                // A timeout, or a signal (Ctrl-C): the stop flag is looked at again.
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::WouldBlock
+                            | std::io::ErrorKind::TimedOut
+                            | std::io::ErrorKind::Interrupted
+                    ) =>
+                {
+                    continue;
+                }
+                Err(e) => {
+                    return Err(SourceError::Capture {
+                        device: "FIRASim vision".into(),
+                        reason: e.to_string(),
+                    });
+                }
             };
             let frame = Environment::decode(&self.buf[..n])
                 .map_err(|e| Refused::NotEnvironment(e.to_string()))
@@ -507,8 +526,8 @@ impl FiraCommands {
     /// # Errors
     /// No socket could be made.
     pub fn open(to: SocketAddr, team: TeamColor, wheel_radius_m: f32) -> Result<Self, SinkError> {
-        let socket =
-            sender(to).map_err(|e| SinkError::Link { link: format!("FIRASim commands {to}"), reason: e.to_string() })?;
+        let socket = sender(to)
+            .map_err(|e| SinkError::Link { link: format!("FIRASim commands {to}"), reason: e.to_string() })?;
         Ok(Self { socket, to, team, wheel_radius_m, buf: Vec::with_capacity(512) })
     }
 }
@@ -518,12 +537,14 @@ impl CommandSink for FiraCommands {
         use prost::Message;
         let packet = Packet { cmd: Some(commands(set, self.team, self.wheel_radius_m)), replace: None };
         self.buf.clear();
-        packet
-            .encode(&mut self.buf)
-            .map_err(|e| SinkError::Link { link: format!("FIRASim commands {}", self.to), reason: e.to_string() })?;
-        self.socket
-            .send_to(&self.buf, self.to)
-            .map_err(|e| SinkError::Link { link: format!("FIRASim commands {}", self.to), reason: e.to_string() })?;
+        packet.encode(&mut self.buf).map_err(|e| SinkError::Link {
+            link: format!("FIRASim commands {}", self.to),
+            reason: e.to_string(),
+        })?;
+        self.socket.send_to(&self.buf, self.to).map_err(|e| SinkError::Link {
+            link: format!("FIRASim commands {}", self.to),
+            reason: e.to_string(),
+        })?;
         let mut report = SinkReport::default();
         for c in set.commands() {
             if !(c.left_m_s.is_finite() && c.right_m_s.is_finite()) {
@@ -584,7 +605,10 @@ mod tests {
         let f = env.frame.as_ref().expect("a frame");
         assert_eq!(f.ball, Some(wire::Ball { x: 0.25, y: -0.1, ..Default::default() }));
         assert_eq!(f.robots_yellow.len(), 1);
-        assert_eq!((f.robots_yellow[0].robot_id, f.robots_yellow[0].x, f.robots_yellow[0].orientation), (2, 0.5, 1.0));
+        assert_eq!(
+            (f.robots_yellow[0].robot_id, f.robots_yellow[0].x, f.robots_yellow[0].orientation),
+            (2, 0.5, 1.0)
+        );
         assert!(f.robots_blue.is_empty());
         // Ours: the time in s, the ball and the robot where FIRASim puts them.
         let d = detections(&env, &FieldGeometry::VSS3, 3).expect("a frame");
@@ -608,12 +632,18 @@ mod tests {
         assert_eq!(detections(&Environment::default(), &f, 3), Err(Refused::NoFrame));
         let nan = wire::Ball { x: f64::NAN, ..Default::default() };
         assert_eq!(detections(&env(vec![], Some(nan)), &f, 3), Err(Refused::NotFinite("ball")));
-        assert!(matches!(detections(&env(vec![robot(3, 0.0)], None), &f, 3), Err(Refused::UnknownId { id: 3, .. })));
+        assert!(matches!(
+            detections(&env(vec![robot(3, 0.0)], None), &f, 3),
+            Err(Refused::UnknownId { id: 3, .. })
+        ));
         let four = (0..4).map(|i| robot(i % 3, 0.0)).collect();
         assert!(matches!(detections(&env(four, None), &f, 3), Err(Refused::TooMany { count: 4, .. })));
         assert!(matches!(detections(&env(vec![robot(0, 40.0)], None), &f, 3), Err(Refused::Outside { .. })));
         assert!(Environment::decode(&b"\x0a\xff\xff\xff"[..]).is_err(), "a truncated datagram");
-        assert!(detections(&env(vec![robot(0, 0.7)], None), &f, 3).is_ok(), "a robot in the goal is on the field");
+        assert!(
+            detections(&env(vec![robot(0, 0.7)], None), &f, 3).is_ok(),
+            "a robot in the goal is on the field"
+        );
     }
 
     #[test]

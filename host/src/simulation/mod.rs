@@ -10,6 +10,7 @@
 
 pub mod ball_trials;
 pub mod demo;
+pub mod sim_server;
 pub mod summary;
 pub mod tournament;
 pub mod trials;

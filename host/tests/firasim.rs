@@ -1,0 +1,210 @@
+//! FIRASim's protocol over UDP on 127.0.0.1 (unicast): our `cmunited firasim` client playing in
+//! our `cmunited sim-server`, a replacement placing the ball and a robot, bad datagrams refused,
+//! and the client's time from an `Environment` received to its `Commands` sent.
+//!
+//! `cargo test -p host --test firasim -- --nocapture` prints the figures.
+
+use std::{
+    net::{SocketAddr, UdpSocket},
+    process::{Command, Stdio},
+    time::{Duration, Instant},
+};
+
+use host::{
+    io::firasim::{Environment, Packet, wire},
+    simulation::sim_server::{Pace, ServerConfig, SimServer},
+};
+use prost::Message;
+use proto::geom::FieldGeometry;
+
+/// A port free on the loopback now.
+fn free_port() -> u16 {
+    UdpSocket::bind("127.0.0.1:0").expect("bind").local_addr().expect("addr").port()
+}
+
+fn addr(port: u16) -> SocketAddr {
+    SocketAddr::from(([127, 0, 0, 1], port))
+}
+
+fn kill_int(child: &std::process::Child) {
+    let pid = child.id().to_string();
+    assert!(Command::new("kill").args(["-INT", &pid]).status().expect("kill").success());
+}
+
+#[test]
+fn our_firasim_client_scores_in_our_sim_server_against_idle_in_30_s() {
+    let dir = std::env::temp_dir().join(format!("cmunited-firasim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch");
+    let log = dir.join("client.mcap");
+    let _ = std::fs::remove_file(&log);
+    let (vision, command) = (free_port(), free_port());
+    let (v, c) = (addr(vision).to_string(), addr(command).to_string());
+    let client = Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["firasim", "--color", "yellow", "--vision", &v, "--command", &c, "--log"])
+        .arg(&log)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run the client");
+    std::thread::sleep(Duration::from_millis(300));
+    let server = Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["sim-server", "--opponent", "idle", "--lockstep", "--duration", "30"])
+        .args(["--vision", &v, "--command", &c])
+        .output()
+        .expect("run the server");
+    kill_int(&client);
+    let client = client.wait_with_output().expect("the client");
+    let (s_out, c_out) = (String::from_utf8_lossy(&server.stdout), String::from_utf8_lossy(&client.stdout));
+    let c_err = String::from_utf8_lossy(&client.stderr);
+    assert!(server.status.success(), "{}", String::from_utf8_lossy(&server.stderr));
+    assert!(client.status.success(), "{c_err}");
+    eprintln!("sim-server: {s_out}client: {c_out}");
+    // The server's count: 30 s at 60 frames, a packet of ours for (nearly) each, and goals.
+    let goals: u32 = s_out
+        .split("goals yellow ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .expect("the goals printed");
+    assert!(s_out.contains("frames 1799,") && s_out.contains("refused 0;"), "{s_out}");
+    assert!(goals >= 1, "our team scores against idle through FIRASim's protocol: {s_out}");
+    assert!(s_out.contains(": 0 blue"), "and concedes none: {s_out}");
+    // The client took every frame and its log replays exactly.
+    assert!(c_out.contains("ticks 1799, Environments 1799 (refused 0)"), "{c_out}");
+    let logged = host::io::log::LoggedMatch::read(&log).expect("the client's log");
+    assert_eq!(logged.ticks.len(), 1799);
+    assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A server on the loopback publishing to a socket of the test's; one frame stepped.
+fn server_and_eyes() -> (SimServer, UdpSocket) {
+    let eyes = UdpSocket::bind("127.0.0.1:0").expect("bind");
+    eyes.set_read_timeout(Some(Duration::from_secs(5))).expect("timeout");
+    let config = ServerConfig {
+        field: FieldGeometry::VSS3,
+        robots: 3,
+        opponent: None,
+        vision: eyes.local_addr().expect("addr"),
+        command: "127.0.0.1:0".parse().expect("addr"),
+        pace: Pace::RealTime,
+        duration_s: None,
+        seed: 1,
+    };
+    let mut server = SimServer::open(config).expect("a server");
+    server.frame().expect("a frame");
+    (server, eyes)
+}
+
+fn next_environment(eyes: &UdpSocket) -> Environment {
+    let mut buf = vec![0; 16 * 1024];
+    let n = eyes.recv(&mut buf).expect("an Environment");
+    Environment::decode(&buf[..n]).expect("decode")
+}
+
+#[test]
+fn a_replacement_places_the_ball_and_a_robot_and_bad_datagrams_are_refused() {
+    let (mut server, eyes) = server_and_eyes();
+    let first = next_environment(&eyes);
+    let f = first.frame.as_ref().expect("a frame");
+    assert_eq!((f.robots_yellow.len(), f.robots_blue.len()), (3, 3));
+    assert_eq!(first.field.map(|f| (f.length, f.width)), Some((1.5f32.into(), 1.3f32.into())));
+    let to = server.command_addr().expect("its port");
+    let client = UdpSocket::bind("127.0.0.1:0").expect("bind");
+    // Garbage, a command for a robot the team does not have, a ball off the field: refused.
+    client.send_to(b"\xff\xff\xff\xff not protobuf", to).expect("send");
+    let bad_id = Packet {
+        cmd: Some(wire::Commands {
+            robot_commands: vec![wire::Command {
+                id: 7,
+                yellowteam: true,
+                wheel_left: 1.0,
+                wheel_right: 1.0,
+            }],
+        }),
+        replace: None,
+    };
+    client.send_to(&bad_id.encode_to_vec(), to).expect("send");
+    let off = wire::Replacement {
+        ball: Some(wire::BallReplacement { x: 9.0, ..Default::default() }),
+        robots: vec![],
+    };
+    client.send_to(&Packet { cmd: None, replace: Some(off) }.encode_to_vec(), to).expect("send");
+    // The ball at (0.3, -0.2) at rest, blue's robot 1 at (-0.4, 0.1) facing 90 degrees.
+    let place = wire::Replacement {
+        ball: Some(wire::BallReplacement { x: 0.3, y: -0.2, vx: 0.0, vy: 0.0 }),
+        robots: vec![wire::RobotReplacement {
+            position: Some(wire::Robot {
+                robot_id: 1,
+                x: -0.4,
+                y: 0.1,
+                orientation: 90.0,
+                ..Default::default()
+            }),
+            yellowteam: false,
+            turnon: true,
+        }],
+    };
+    client.send_to(&Packet { cmd: None, replace: Some(place) }.encode_to_vec(), to).expect("send");
+    std::thread::sleep(Duration::from_millis(50));
+    server.frame().expect("a frame");
+    let env = next_environment(&eyes);
+    let f = env.frame.as_ref().expect("a frame");
+    let ball = f.ball.expect("the ball");
+    assert!((ball.x - 0.3).abs() < 0.005 && (ball.y + 0.2).abs() < 0.005, "{ball:?}");
+    let r = f.robots_blue.iter().find(|r| r.robot_id == 1).expect("blue 1");
+    assert!((r.x + 0.4).abs() < 0.005 && (r.y - 0.1).abs() < 0.005, "{r:?}");
+    assert!((r.orientation - std::f64::consts::FRAC_PI_2).abs() < 0.02, "degrees in, radians out: {r:?}");
+    let stats = server.stats();
+    assert_eq!((stats.packets, stats.refused), (1, 3), "{stats:?}");
+}
+
+#[test]
+fn the_client_answers_each_environment_with_its_commands_and_refuses_bad_ones() {
+    use host::io::firasim::{FiraCommands, FiraVision};
+    // The test is FIRASim: it sends Environments to the client's vision port and takes its
+    // Packets on a command port of its own.
+    let commands = UdpSocket::bind("127.0.0.1:0").expect("bind");
+    commands.set_read_timeout(Some(Duration::from_secs(5))).expect("timeout");
+    let mut source =
+        FiraVision::open("127.0.0.1:0".parse().expect("addr"), FieldGeometry::VSS3, 3).expect("vision");
+    let vision = source.local_addr().expect("its port");
+    let mut sink =
+        FiraCommands::open(commands.local_addr().expect("addr"), proto::msg::TeamColor::Blue, 0.026)
+            .expect("sink");
+    let (mut server, eyes) = server_and_eyes();
+    let mut brain = host::Brain::new(host::BrainConfig {
+        team: proto::msg::TeamColor::Blue,
+        field: FieldGeometry::VSS3,
+        robot: proto::geom::RobotModel::VSS,
+        ..host::BrainConfig::default()
+    });
+    let fira = UdpSocket::bind("127.0.0.1:0").expect("bind");
+    let game = proto::msg::GameState::new(proto::msg::GameCommand::Running, -1.0);
+    // A bad datagram first: dropped and counted, no tick.
+    fira.send_to(b"not an environment", vision).expect("send");
+    let mut latencies = Vec::new();
+    let mut buf = vec![0; 4096];
+    for _ in 0..300 {
+        server.frame().expect("a frame");
+        let env = next_environment(&eyes).encode_to_vec();
+        let sent = Instant::now();
+        fira.send_to(&env, vision).expect("send");
+        let frame = host::io::source::DetectionSource::next_detections(&mut source)
+            .expect("vision")
+            .expect("a frame");
+        host::runtime::cycle(&mut brain, &frame, None, &game, &mut sink).expect("sent");
+        let n = commands.recv(&mut buf).expect("a Packet");
+        latencies.push(sent.elapsed());
+        let packet = Packet::decode(&buf[..n]).expect("a Packet");
+        let cmds = packet.cmd.expect("commands").robot_commands;
+        assert_eq!(cmds.len(), 3, "a command for each of our robots");
+        assert!(cmds.iter().all(|c| !c.yellowteam && c.wheel_left.is_finite() && c.wheel_right.is_finite()));
+    }
+    assert_eq!((source.stats().frames, source.stats().refused), (300, 1));
+    latencies.sort();
+    eprintln!(
+        "FIRASim client, Environment received to Commands sent (loopback, 300 frames): median {:?}, 99th percentile {:?}",
+        latencies[150], latencies[297]
+    );
+}
