@@ -489,8 +489,14 @@ impl Brain {
             }
             let action = match command {
                 GameCommand::Halt => Action::STILL,
-                // Play is stopped: robots may move but must not play the ball.
-                GameCommand::Stop => {
+                // Play is stopped (or a restart the strategy has no play for yet is being
+                // prepared: the referee places the ball and the robots): robots may move but
+                // must not play the ball.
+                GameCommand::Stop
+                | GameCommand::FreeKick
+                | GameCommand::PenaltyKick
+                | GameCommand::GoalKick
+                | GameCommand::FreeBall => {
                     Action { kick: None, ..self.act(&r, slot, seen.then_some(&trajectory), report) }
                 }
                 GameCommand::Kickoff | GameCommand::Running => {
@@ -552,7 +558,13 @@ impl Brain {
         };
         let restart = match game.command() {
             Ok(GameCommand::Kickoff) => Restart::Kickoff { ours: game.restart_team() == Some(c.team) },
-            Ok(GameCommand::Stop) => Restart::Stop,
+            Ok(
+                GameCommand::Stop
+                | GameCommand::FreeKick
+                | GameCommand::PenaltyKick
+                | GameCommand::GoalKick
+                | GameCommand::FreeBall,
+            ) => Restart::Stop,
             _ => Restart::None,
         };
         self.team.plan(&c.strategy, &scene, &pinned, restart)

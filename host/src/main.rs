@@ -226,6 +226,13 @@ struct FirasimArgs {
     /// The field: vss3 or vss5 (its robots a team: 3 or 5).
     #[arg(long, default_value = "vss3")]
     preset: String,
+    /// Take the game state from VSSReferee, listening for its commands here (`--referee`
+    /// alone: its default group); without it play runs throughout.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = host::io::vssref::COMMAND_ADDR)]
+    referee: Option<std::net::SocketAddr>,
+    /// Where our placements for VSSReferee's restarts go.
+    #[arg(long, default_value = host::io::vssref::PLACEMENT_ADDR)]
+    placement: std::net::SocketAddr,
     /// The brain's configuration (TOML; `[robot]` defaults to FIRASim's VSS robot).
     #[arg(long)]
     config: Option<PathBuf>,
@@ -780,9 +787,22 @@ fn firasim_client(a: &FirasimArgs) -> Result<()> {
         a.vision,
         a.command
     );
-    // FIRASim has no referee: play runs throughout, yellow attacking −x.
-    let mut game = proto::msg::GameState::new(proto::msg::GameCommand::Running, -1.0);
-    let stats = play_logged(&mut source, &mut sink, brain_config, &mut game, log, |_| {}, &stop)?;
+    // Without VSSReferee play runs throughout, yellow attacking −x (FIRASim's frame).
+    let mut game: Box<dyn host::io::referee::GameSource> = match a.referee {
+        Some(addr) => Box::new(
+            host::io::vssref::VssReferee::open(
+                addr,
+                a.placement,
+                team,
+                usize::from(robots),
+                field,
+                brain_config.robot,
+            )
+            .with_context(|| format!("VSSReferee on {addr}"))?,
+        ),
+        None => Box::new(proto::msg::GameState::new(proto::msg::GameCommand::Running, -1.0)),
+    };
+    let stats = play_logged(&mut source, &mut sink, brain_config, game.as_mut(), log, |_| {}, &stop)?;
     let v = source.stats();
     let g = source.game();
     println!(

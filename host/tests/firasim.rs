@@ -208,3 +208,52 @@ fn the_client_answers_each_environment_with_its_commands_and_refuses_bad_ones() 
         latencies[150], latencies[297]
     );
 }
+
+#[test]
+fn vssreferee_commands_change_the_game_state_and_a_restart_gets_our_placement() {
+    use host::io::{
+        referee::GameSource,
+        vssref::{VssReferee, wire},
+    };
+    use proto::msg::{GameCommand, TeamColor};
+    let placements = UdpSocket::bind("127.0.0.1:0").expect("bind");
+    placements.set_read_timeout(Some(Duration::from_secs(5))).expect("timeout");
+    let mut referee = VssReferee::open(
+        "127.0.0.1:0".parse().expect("addr"),
+        placements.local_addr().expect("addr"),
+        TeamColor::Blue,
+        3,
+        FieldGeometry::VSS3,
+        proto::geom::RobotModel::VSS,
+    )
+    .expect("a referee source");
+    let to = referee.local_addr().expect("its port");
+    let vssref = UdpSocket::bind("127.0.0.1:0").expect("bind");
+    // Halted until it says anything.
+    assert_eq!(referee.game().command(), Ok(GameCommand::Halt));
+    let call = |foul: wire::Foul, color: wire::Color| {
+        let c = wire::Command { foul: foul as i32, teamcolor: color as i32, ..Default::default() };
+        vssref.send_to(&c.encode_to_vec(), to).expect("send");
+        std::thread::sleep(Duration::from_millis(30));
+    };
+    call(wire::Foul::Kickoff, wire::Color::Blue);
+    let g = referee.game();
+    assert_eq!((g.command(), g.restart_team()), (Ok(GameCommand::Kickoff), Some(TeamColor::Blue)));
+    // Our placement came back: blue's three robots in blue's half (−x), the keeper on its line.
+    let mut buf = vec![0; 4096];
+    let n = placements.recv(&mut buf).expect("our placement");
+    let p = wire::Placement::decode(&buf[..n]).expect("a VSSRef_Placement");
+    let frame = p.world.expect("a frame");
+    assert_eq!((frame.team_color, frame.robots.len()), (wire::Color::Blue as i32, 3));
+    assert!(frame.robots.iter().all(|r| r.x < 0.0), "{frame:?}");
+    assert!(frame.robots[0].x < -0.69, "the keeper on our line: {frame:?}");
+    // Game on, then a datagram that is not a command (the game stays), then halt.
+    call(wire::Foul::GameOn, wire::Color::None);
+    assert_eq!(referee.game().command(), Ok(GameCommand::Running));
+    vssref.send_to(b"\x08\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff", to).expect("send");
+    std::thread::sleep(Duration::from_millis(30));
+    assert_eq!(referee.game().command(), Ok(GameCommand::Running));
+    call(wire::Foul::Halt, wire::Color::None);
+    assert_eq!(referee.game().command(), Ok(GameCommand::Halt));
+    assert_eq!(referee.counts, (3, 1, 1), "commands taken, refused, placements sent");
+}

@@ -299,6 +299,14 @@ pub enum GameCommand {
     /// Normal play.
     #[default]
     Running = 3,
+    /// A free kick is being prepared (for [`GameState::restart_team`]): keep off the ball.
+    FreeKick = 4,
+    /// A penalty kick is being prepared.
+    PenaltyKick = 5,
+    /// A goal kick is being prepared.
+    GoalKick = 6,
+    /// A free ball (VSS: the ball put on a free-ball mark) is being prepared.
+    FreeBall = 7,
 }
 
 impl GameCommand {
@@ -309,6 +317,10 @@ impl GameCommand {
             1 => Some(Self::Stop),
             2 => Some(Self::Kickoff),
             3 => Some(Self::Running),
+            4 => Some(Self::FreeKick),
+            5 => Some(Self::PenaltyKick),
+            6 => Some(Self::GoalKick),
+            7 => Some(Self::FreeBall),
             _ => None,
         }
     }

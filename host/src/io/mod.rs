@@ -22,3 +22,4 @@ pub mod sink;
 pub mod source;
 pub mod view;
 pub mod viewer;
+pub mod vssref;

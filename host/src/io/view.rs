@@ -120,6 +120,10 @@ impl From<&GameState> for GameView {
             Ok(GameCommand::Stop) => "stop",
             Ok(GameCommand::Kickoff) => "kickoff",
             Ok(GameCommand::Running) => "running",
+            Ok(GameCommand::FreeKick) => "free kick",
+            Ok(GameCommand::PenaltyKick) => "penalty kick",
+            Ok(GameCommand::GoalKick) => "goal kick",
+            Ok(GameCommand::FreeBall) => "free ball",
             Err(_) => "unknown",
         };
         Self {

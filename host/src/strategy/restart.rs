@@ -4,7 +4,10 @@
 //! Halt is the brain's: every wheel stopped.
 
 use super::{Plan, Scene, roles::Role};
-use crate::{geom::Vec2, skills::Task};
+use crate::{
+    geom::{FieldGeometry, RobotModel, Vec2},
+    skills::Task,
+};
 
 /// The restart being played.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,6 +43,47 @@ impl Default for RestartConfig {
 /// taken in order by the defenders then the attackers (the goalkeeper keeps goal).
 pub const KICKOFF_PLACES: [(f32, f32); 4] = [(-0.55, 0.0), (-0.25, 0.45), (-0.25, -0.45), (-0.45, 0.3)];
 
+/// The `k`-th field player's kickoff place (attack frame): [`KICKOFF_PLACES`] on `field`, out
+/// of the centre circle and in our half.
+fn kickoff_place(cfg: &RestartConfig, field: &FieldGeometry, robot: &RobotModel, k: usize) -> Vec2 {
+    let (fx, fy) = KICKOFF_PLACES[k % KICKOFF_PLACES.len()];
+    let mut at = Vec2::new(fx * field.half_length(), fy * field.half_width());
+    if at.length() < cfg.centre_circle_m + robot.radius_m() {
+        at = at.normalize_or(-Vec2::X) * (cfg.centre_circle_m + robot.radius_m());
+    }
+    at.x = at.x.min(-robot.radius_m());
+    at
+}
+
+/// Where a team of `n` robots stands for a restart a referee places the robots for (VSSReferee
+/// asks each team): poses in the attack frame, the goalkeeper (the first) on our goal line,
+/// the field players on their kickoff places facing the ball on the centre spot; at our own
+/// kickoff the second stands behind the ball to take it. The same places for every restart:
+/// restart-specific plays (a penalty taker, a goal kick's kicker) are not built yet.
+pub fn placement(
+    cfg: &RestartConfig,
+    field: &FieldGeometry,
+    robot: &RobotModel,
+    n: usize,
+    our_kickoff: bool,
+) -> heapless::Vec<(Vec2, f32), { proto::msg::MAX_COMMANDS }> {
+    let mut out = heapless::Vec::new();
+    let keeper = Vec2::new(-field.half_length() + robot.half_size_m + 0.01, 0.0);
+    let _ = out.push((keeper, 0.0));
+    let mut k = 0;
+    while out.len() < n.min(out.capacity()) {
+        let at = if our_kickoff && out.len() == 1 {
+            // Behind the ball, the kicker's body clear of it.
+            Vec2::new(-(robot.half_size_m + 0.03), 0.0)
+        } else {
+            k += 1;
+            kickoff_place(cfg, field, robot, k - 1)
+        };
+        let _ = out.push((at, (-at.y).atan2(-at.x)));
+    }
+    out
+}
+
 /// The plans turned for `restart`: `kicker` (the attacker that would go to the ball) takes our
 /// kickoff; every other plan is moved to a legal place.
 pub fn apply(cfg: &RestartConfig, scene: &Scene, restart: Restart, kicker: Option<u8>, plans: &mut [Plan]) {
@@ -60,14 +104,8 @@ pub fn apply(cfg: &RestartConfig, scene: &Scene, restart: Restart, kicker: Optio
                     p.task = Task::Shoot { target: Vec2::new(hx, 0.0) };
                     continue;
                 }
-                let (fx, fy) = KICKOFF_PLACES[k % KICKOFF_PLACES.len()];
+                let at = kickoff_place(cfg, scene.field, scene.robot, k);
                 k += 1;
-                let mut at = Vec2::new(fx * hx, fy * hy);
-                // Outside the centre circle (and in our half).
-                if at.length() < cfg.centre_circle_m + scene.robot.radius_m() {
-                    at = at.normalize_or(-Vec2::X) * (cfg.centre_circle_m + scene.robot.radius_m());
-                }
-                at.x = at.x.min(-scene.robot.radius_m());
                 p.task = Task::Cover { target: at, heading: face(at) };
             }
         }
