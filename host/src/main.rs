@@ -171,6 +171,13 @@ struct MatchArgs {
     /// configuration's `match.camera`.
     #[arg(long)]
     camera: Option<PathBuf>,
+    /// What sees the field: `camera` (our vision on `--camera`, the default) or `ssl` /
+    /// `ssl:ADDR` (SSL-vision's detections, its cameras merged; by default from 224.5.23.2:10006).
+    #[arg(long, default_value = "camera")]
+    vision: String,
+    /// Where the SSL game controller publishes, for `--referee ssl`.
+    #[arg(long, default_value = host::io::ssl::REFEREE_ADDR)]
+    referee_addr: std::net::SocketAddr,
     /// The radio's serial port; default: the configuration's `radio.port`.
     #[arg(long)]
     radio: Option<String>,
@@ -260,6 +267,10 @@ struct SimServerArgs {
     /// Where `Packet`s are taken (all interfaces, FIRASim's port, by default).
     #[arg(long, default_value = "0.0.0.0:20011")]
     command: std::net::SocketAddr,
+    /// Also publish each frame as SSL-vision does (`SSL_WrapperPacket`), here (`--ssl-vision`
+    /// alone: SSL-vision's group, 224.5.23.2:10006).
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = host::io::ssl::VISION_ADDR)]
+    ssl_vision: Option<std::net::SocketAddr>,
     /// Step as fast as the clients answer (each frame waits for every outside colour's
     /// commands, at most 0.5 s) instead of at real time.
     #[arg(long)]
@@ -569,6 +580,10 @@ impl FieldSetup {
         Ok(match a.referee.unwrap_or(self.file.field_match.referee) {
             RefereeKind::None => Box::new(sides),
             RefereeKind::Operator => Box::new(Operator::stdin(sides)),
+            RefereeKind::Ssl => Box::new(
+                host::io::ssl::SslReferee::open(a.referee_addr, sides)
+                    .with_context(|| format!("SSL game controller on {}", a.referee_addr))?,
+            ),
             RefereeKind::Bus => match bus {
                 Some(bus) => Box::new(BusGame::new(bus, sides)?),
                 None => anyhow::bail!(
@@ -586,6 +601,37 @@ impl FieldSetup {
             link: a.link.unwrap_or(file.radio.link),
             ..file.radio.clone()
         }
+    }
+
+    /// What sees the field (`--vision`): our vision on the camera, or SSL-vision; and what it
+    /// is, for the notices.
+    fn detections(
+        &self,
+        a: &MatchArgs,
+        field: proto::geom::FieldGeometry,
+        stop: &std::sync::Arc<std::sync::atomic::AtomicBool>,
+    ) -> Result<(Box<dyn host::io::source::DetectionSource>, String)> {
+        let ssl = match a.vision.as_str() {
+            "camera" => None,
+            "ssl" => Some(host::io::ssl::VISION_ADDR.parse()?),
+            other => match other.strip_prefix("ssl:") {
+                Some(addr) => {
+                    Some(addr.parse().with_context(|| format!("--vision {other}: not an address"))?)
+                }
+                None => anyhow::bail!("--vision {other}: expected camera, ssl or ssl:ADDR"),
+            },
+        };
+        Ok(match ssl {
+            Some(addr) => {
+                // SSL robot ids run 0 to 15.
+                let source = host::io::ssl::SslVision::open(addr, field, 16)?.with_stop(stop.clone());
+                (Box::new(source), format!("SSL-vision {addr}"))
+            }
+            None => {
+                let (source, path) = self.vision(a)?;
+                (Box::new(source), format!("camera {}", path.display()))
+            }
+        })
     }
 
     /// The camera (a V4L2 device or a recorded frames file) through our vision.
@@ -707,7 +753,12 @@ fn field_match(a: &MatchArgs) -> Result<()> {
     let mut game = setup.referee(a, sides, None)?;
     let radio_config = setup.radio(a);
     // Every input is checked before the radio opens, so a bad one never moves a robot.
-    let (mut source, camera_path) = setup.vision(a)?;
+    // Ctrl-C (or SIGTERM) ends the loop after the tick in hand, so the log is closed whole.
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
+        .context("cannot watch for Ctrl-C")?;
+    let (mut source, seeing) = setup.detections(a, brain_config.field, &stop)?;
     let viewer = a.viewer.serve(setup.file.field_match.viewer, &brain_config.field)?;
     let (log, log_path) = setup.log(a, &brain_config)?;
     let (port, baud) = (radio_config.port.clone(), radio_config.baud);
@@ -720,14 +771,8 @@ fn field_match(a: &MatchArgs) -> Result<()> {
             return Err(e.into());
         }
     };
-    // Ctrl-C (or SIGTERM) ends the loop after the tick in hand, so the log is closed whole.
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
-        .context("cannot watch for Ctrl-C")?;
     tracing::info!(
-        "match: camera {}, radio {port} ({baud} bit/s), {:?} defending the {:?} goal; log {}",
-        camera_path.display(),
+        "match: {seeing}, radio {port} ({baud} bit/s), {:?} defending the {:?} goal; log {}",
         brain_config.team,
         side,
         log_path.display()
@@ -737,7 +782,7 @@ fn field_match(a: &MatchArgs) -> Result<()> {
             w.show(v);
         }
     };
-    let stats = play_logged(&mut source, &mut radio, brain_config, game.as_mut(), log, show, &stop)?;
+    let stats = play_logged(source.as_mut(), &mut radio, brain_config, game.as_mut(), log, show, &stop)?;
     println!(
         "ticks {}, frames refused {}, ticks unsent {}; {}",
         stats.ticks,
@@ -1276,6 +1321,7 @@ mod play {
             opponent,
             vision: a.vision,
             command: a.command,
+            ssl_vision: a.ssl_vision,
             pace: if a.lockstep { Pace::Lockstep } else { Pace::RealTime },
             duration_s: a.duration,
             seed: a.seed,

@@ -711,3 +711,66 @@ fn an_operators_calls_halt_and_start_the_match_at_the_next_tick_and_a_bad_call_i
     let _ = std::fs::remove_file(&log);
     let _ = std::fs::remove_file(&link);
 }
+
+#[test]
+fn match_plays_on_ssl_vision_from_the_sim_server_onto_the_radio() {
+    use host::simulation::sim_server::{Pace, ServerConfig, SimServer};
+    let _turn = turn();
+    let link = scratch("ssl");
+    let log = link.with_file_name("match.mcap");
+    let _ = std::fs::remove_file(&log);
+    let (mut master, _held) = plug_held(&link);
+    let port = std::net::UdpSocket::bind("127.0.0.1:0").expect("bind").local_addr().expect("addr").port();
+    let vision = format!("ssl:127.0.0.1:{port}");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["match", "--vision", &vision, "--color", "yellow", "--side", "right", "--radio"])
+        .arg(&link)
+        .arg("--log")
+        .arg(&log)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run cmunited");
+    std::thread::sleep(Duration::from_millis(300));
+    // Our simulator speaks SSL-vision to the match (its FIRASim frames go nowhere).
+    let nowhere = std::net::UdpSocket::bind("127.0.0.1:0").expect("bind");
+    let mut server = SimServer::open(ServerConfig {
+        field: proto::geom::FieldGeometry::VSS3,
+        robots: 3,
+        opponent: None,
+        vision: nowhere.local_addr().expect("addr"),
+        command: "127.0.0.1:0".parse().expect("addr"),
+        ssl_vision: Some(format!("127.0.0.1:{port}").parse().expect("addr")),
+        pace: Pace::RealTime,
+        duration_s: None,
+        seed: 3,
+    })
+    .expect("a server");
+    let mut frames = 0;
+    for _ in 0..30 {
+        server.frame().expect("a frame");
+        std::thread::sleep(Duration::from_millis(10));
+        let bytes = drain(&mut master, 0);
+        let mut decoder = proto::FrameDecoder::<64>::new();
+        decoder.feed(&bytes, |raw| {
+            let f = proto::CommandFrame::from_framed(raw, 0).expect("a command frame of link 0");
+            assert_eq!(f.robots.len(), 3, "a command for each of our three robots");
+            frames += 1;
+        });
+    }
+    let pid = child.id().to_string();
+    assert!(std::process::Command::new("kill").args(["-INT", &pid]).status().expect("kill").success());
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while child.try_wait().expect("wait").is_none() {
+        assert!(Instant::now() < deadline, "the match did not stop on Ctrl-C");
+        let _ = drain(&mut master, 0);
+    }
+    let out = child.wait_with_output().expect("finished");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(frames >= 25, "command frames for the SSL-vision frames: {frames}");
+    let logged = host::io::log::LoggedMatch::read(&log).expect("the log");
+    assert!(logged.ticks.len() >= 25 && logged.ticks.iter().all(|t| t.input.frame.robots().len() == 6));
+    assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
+    let _ = std::fs::remove_file(&log);
+    let _ = std::fs::remove_file(&link);
+}

@@ -20,6 +20,7 @@ pub mod referee;
 pub mod serial;
 pub mod sink;
 pub mod source;
+pub mod ssl;
 pub mod view;
 pub mod viewer;
 pub mod vssref;

@@ -48,6 +48,8 @@ pub enum RefereeKind {
     /// The process bus's `game` service (what `node referee` publishes); halted until a state
     /// arrives.
     Bus,
+    /// The SSL game controller's `Referee` messages (`--referee-addr`); halted until the first.
+    Ssl,
 }
 
 /// One call of the operator's referee, as typed: a word, and a team where the call needs one.

@@ -25,6 +25,7 @@ use sim::{Opponent, OpponentTeam, Referee, RefereeConfig, RobotParams, RobotSetu
 use crate::io::{
     firasim::{self, Environment, Packet, wire},
     radio::CommandPacker,
+    ssl,
 };
 
 /// How the server steps.
@@ -36,6 +37,10 @@ pub enum Pace {
     /// packet from every colour driven from outside (at most [`LOCKSTEP_WAIT`]).
     Lockstep,
 }
+
+/// How often the SSL-vision packets carry the field's geometry, frames (as FIRASim sends its
+/// geometry every 120).
+pub const SSL_GEOMETRY_EVERY: u64 = 120;
 
 /// The longest a lockstep server waits for a client's commands before it steps on without
 /// them (a client that is gone or has not started).
@@ -55,6 +60,8 @@ pub struct ServerConfig {
     pub vision: SocketAddr,
     /// Where `Packet`s are taken (FIRASim's command port by default).
     pub command: SocketAddr,
+    /// Also publish each frame as SSL-vision does (`SSL_WrapperPacket`, one camera, mm), here.
+    pub ssl_vision: Option<SocketAddr>,
     /// Real time or lockstep.
     pub pace: Pace,
     /// Simulated seconds to run (none: until stopped).
@@ -223,6 +230,59 @@ impl SimServer {
         }
     }
 
+    /// The frame as SSL-vision publishes it: camera 0 seeing everything exactly, in mm, at the
+    /// simulated time; the field's geometry every [`SSL_GEOMETRY_EVERY`] frames.
+    pub fn ssl_packet(&self, env: &Environment) -> ssl::wire::WrapperPacket {
+        let mm = |m: f64| (m * 1000.0) as f32;
+        let robots = |list: &[wire::Robot]| -> Vec<ssl::wire::DetectionRobot> {
+            list.iter()
+                .map(|r| ssl::wire::DetectionRobot {
+                    confidence: 1.0,
+                    robot_id: Some(r.robot_id),
+                    x: mm(r.x),
+                    y: mm(r.y),
+                    orientation: Some(r.orientation as f32),
+                    pixel_x: 0.0,
+                    pixel_y: 0.0,
+                })
+                .collect()
+        };
+        let frame = env.frame.clone().unwrap_or_default();
+        let t = self.sim.time();
+        let detection = ssl::wire::DetectionFrame {
+            frame_number: self.stats.frames as u32,
+            t_capture: t,
+            t_sent: t,
+            camera_id: 0,
+            balls: frame
+                .ball
+                .iter()
+                .map(|b| ssl::wire::DetectionBall {
+                    confidence: 1.0,
+                    x: mm(b.x),
+                    y: mm(b.y),
+                    pixel_x: 0.0,
+                    pixel_y: 0.0,
+                })
+                .collect(),
+            robots_yellow: robots(&frame.robots_yellow),
+            robots_blue: robots(&frame.robots_blue),
+        };
+        let f = &self.config.field;
+        let mm_i = |m: f32| (m * 1000.0).round() as i32;
+        let geometry =
+            self.stats.frames.is_multiple_of(SSL_GEOMETRY_EVERY).then(|| ssl::wire::GeometryData {
+                field: ssl::wire::GeometryFieldSize {
+                    field_length: mm_i(f.length),
+                    field_width: mm_i(f.width),
+                    goal_width: mm_i(f.goal_width),
+                    goal_depth: mm_i(f.goal_depth),
+                    boundary_width: mm_i(f.wall_thickness),
+                },
+            });
+        ssl::wire::WrapperPacket { detection: Some(detection), geometry }
+    }
+
     /// Takes one datagram: a `Packet`'s commands for a colour driven from outside go over that
     /// colour's radio; its replacement places the ball and robots. A bad one is refused whole.
     fn take(&mut self, bytes: &[u8]) -> Result<(), String> {
@@ -357,6 +417,9 @@ impl SimServer {
         }
         let env = self.environment();
         self.vision.send_to(&env.encode_to_vec(), self.config.vision)?;
+        if let Some(to) = self.config.ssl_vision {
+            self.vision.send_to(&self.ssl_packet(&env).encode_to_vec(), to)?;
+        }
         self.stats.frames += 1;
         self.stats.goals = self.referee.score();
         Ok(())

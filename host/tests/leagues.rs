@@ -1,8 +1,10 @@
-//! FIRASim's protocol over UDP on 127.0.0.1 (unicast): our `cmunited firasim` client playing in
-//! our `cmunited sim-server`, a replacement placing the ball and a robot, bad datagrams refused,
-//! and the client's time from an `Environment` received to its `Commands` sent.
+//! The leagues' protocols over UDP on 127.0.0.1 (unicast): FIRASim (our `cmunited firasim`
+//! client playing in our `cmunited sim-server`, a replacement placing the ball and a robot, bad
+//! datagrams refused, the client's time from an `Environment` received to its `Commands`
+//! sent), VSSReferee (commands into the game state, a placement back), SSL-vision (the
+//! server's packets into our frames) and the SSL game controller.
 //!
-//! `cargo test -p host --test firasim -- --nocapture` prints the figures.
+//! `cargo test -p host --test leagues -- --nocapture` prints the figures.
 
 use std::{
     net::{SocketAddr, UdpSocket},
@@ -77,8 +79,9 @@ fn our_firasim_client_scores_in_our_sim_server_against_idle_in_30_s() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// A server on the loopback publishing to a socket of the test's; one frame stepped.
-fn server_and_eyes() -> (SimServer, UdpSocket) {
+/// A server on the loopback publishing to a socket of the test's (and SSL-vision packets to
+/// `ssl`); one frame stepped.
+fn server_and_eyes_with(ssl: Option<SocketAddr>) -> (SimServer, UdpSocket) {
     let eyes = UdpSocket::bind("127.0.0.1:0").expect("bind");
     eyes.set_read_timeout(Some(Duration::from_secs(5))).expect("timeout");
     let config = ServerConfig {
@@ -87,6 +90,7 @@ fn server_and_eyes() -> (SimServer, UdpSocket) {
         opponent: None,
         vision: eyes.local_addr().expect("addr"),
         command: "127.0.0.1:0".parse().expect("addr"),
+        ssl_vision: ssl,
         pace: Pace::RealTime,
         duration_s: None,
         seed: 1,
@@ -94,6 +98,10 @@ fn server_and_eyes() -> (SimServer, UdpSocket) {
     let mut server = SimServer::open(config).expect("a server");
     server.frame().expect("a frame");
     (server, eyes)
+}
+
+fn server_and_eyes() -> (SimServer, UdpSocket) {
+    server_and_eyes_with(None)
 }
 
 fn next_environment(eyes: &UdpSocket) -> Environment {
@@ -256,4 +264,78 @@ fn vssreferee_commands_change_the_game_state_and_a_restart_gets_our_placement() 
     call(wire::Foul::Halt, wire::Color::None);
     assert_eq!(referee.game().command(), Ok(GameCommand::Halt));
     assert_eq!(referee.counts, (3, 1, 1), "commands taken, refused, placements sent");
+}
+
+#[test]
+fn the_sim_servers_ssl_vision_packets_make_our_detection_frames() {
+    use host::io::{source::DetectionSource, ssl::SslVision};
+    let mut vision =
+        SslVision::open("127.0.0.1:0".parse().expect("addr"), FieldGeometry::VSS3, 16).expect("vision");
+    let (mut server, eyes) = server_and_eyes_with(vision.local_addr());
+    let env = next_environment(&eyes);
+    let frame = vision.next_detections().expect("vision").expect("a frame");
+    // The same ball and robots as the Environment, in metres; the geometry with the first frame.
+    let f = env.frame.expect("a frame");
+    let ball = f.ball.expect("the ball");
+    assert!(
+        (f64::from(frame.ball.x_m) - ball.x).abs() < 1e-3
+            && (f64::from(frame.ball.y_m) - ball.y).abs() < 1e-3
+    );
+    assert_eq!(frame.robots().len(), 6);
+    for r in &f.robots_yellow {
+        let ours = frame
+            .robots()
+            .iter()
+            .find(|d| d.id() == Some(r.robot_id as u8) && d.team() == Some(proto::msg::TeamColor::Yellow))
+            .expect("each robot");
+        assert!((f64::from(ours.x_m) - r.x).abs() < 1e-3 && (f64::from(ours.y_m) - r.y).abs() < 1e-3);
+    }
+    let g = vision.geometry.expect("the geometry");
+    assert!((g.length - 1.5).abs() < 1e-6 && (g.goal_width - 0.4).abs() < 1e-6, "{g:?}");
+    server.frame().expect("a frame");
+    assert!(vision.next_detections().expect("vision").is_some(), "a frame a frame");
+    assert_eq!(vision.refused, 0);
+}
+
+#[test]
+fn the_ssl_game_controllers_messages_change_the_game_state_over_udp() {
+    use host::io::{
+        referee::GameSource,
+        ssl::{SslReferee, wire},
+    };
+    use proto::msg::{GameCommand, TeamColor};
+    let mut referee = SslReferee::open("127.0.0.1:0".parse().expect("addr"), proto::msg::GameState::RUNNING)
+        .expect("a referee source");
+    let to = referee.local_addr().expect("its port");
+    assert_eq!(referee.game().command(), Ok(GameCommand::Halt), "halted until it says");
+    let gc = UdpSocket::bind("127.0.0.1:0").expect("bind");
+    let team = |score: u32| wire::TeamInfo { name: "t".into(), score, goalkeeper: 0 };
+    let send = |c: wire::RefereeCommand| {
+        let m = wire::Referee {
+            packet_timestamp: 1,
+            stage: 1,
+            command: c as i32,
+            command_counter: 1,
+            command_timestamp: 1,
+            yellow: team(1),
+            blue: team(0),
+            designated_position: None,
+            blue_team_on_positive_half: Some(false),
+        };
+        gc.send_to(&m.encode_to_vec(), to).expect("send");
+        std::thread::sleep(Duration::from_millis(30));
+    };
+    send(wire::RefereeCommand::PrepareKickoffYellow);
+    let g = referee.game();
+    assert_eq!(
+        (g.command(), g.restart_team(), g.goals_yellow),
+        (Ok(GameCommand::Kickoff), Some(TeamColor::Yellow), 1)
+    );
+    assert_eq!(g.yellow_attacks, -1, "blue on the negative half: yellow attacks -x");
+    send(wire::RefereeCommand::NormalStart);
+    assert_eq!(referee.game().command(), Ok(GameCommand::Running));
+    gc.send_to(b"garbage", to).expect("send");
+    std::thread::sleep(Duration::from_millis(30));
+    assert_eq!(referee.game().command(), Ok(GameCommand::Running), "a bad datagram changes nothing");
+    assert_eq!(referee.counts, (2, 1));
 }
