@@ -254,8 +254,9 @@ struct SimServerArgs {
     /// The field: vss3 or vss5 (3 or 5 robots a team).
     #[arg(long, default_value = "vss3")]
     preset: String,
-    /// One of the simulator's teams driving one colour (idle, chaser, wall), or none: both
-    /// colours from outside.
+    /// The team driving one colour inside the server: one of the simulator's (idle, chaser,
+    /// wall) or a brain of ours (full, no-spar, no-decision, cmu97); none: both colours from
+    /// outside.
     #[arg(long, default_value = "none")]
     opponent: String,
     /// The colour the simulator's team drives.
@@ -1301,9 +1302,8 @@ mod play {
         let opponent = match a.opponent.as_str() {
             "none" => None,
             name => {
-                let kind = Opponent::from_name(name).ok_or_else(|| {
-                    anyhow::anyhow!("--opponent {name}: expected idle, chaser, wall or none")
-                })?;
+                let kind = host::simulation::tournament::Side::parse(name)
+                    .map_err(|e| anyhow::anyhow!("--opponent: {e}, or none"))?;
                 let team = if a.opponent_color == super::Color::Yellow {
                     proto::msg::TeamColor::Yellow
                 } else {

@@ -82,12 +82,20 @@ fn our_firasim_client_scores_in_our_sim_server_against_idle_in_30_s() {
 /// A server on the loopback publishing to a socket of the test's (and SSL-vision packets to
 /// `ssl`); one frame stepped.
 fn server_and_eyes_with(ssl: Option<SocketAddr>) -> (SimServer, UdpSocket) {
+    server_with(ssl, None)
+}
+
+/// [`server_and_eyes_with`], one colour driven inside by `inside`.
+fn server_with(
+    ssl: Option<SocketAddr>,
+    inside: Option<(host::simulation::tournament::Side, proto::msg::TeamColor)>,
+) -> (SimServer, UdpSocket) {
     let eyes = UdpSocket::bind("127.0.0.1:0").expect("bind");
     eyes.set_read_timeout(Some(Duration::from_secs(5))).expect("timeout");
     let config = ServerConfig {
         field: FieldGeometry::VSS3,
         robots: 3,
-        opponent: None,
+        opponent: inside,
         vision: eyes.local_addr().expect("addr"),
         command: "127.0.0.1:0".parse().expect("addr"),
         ssl_vision: ssl,
@@ -338,4 +346,23 @@ fn the_ssl_game_controllers_messages_change_the_game_state_over_udp() {
     std::thread::sleep(Duration::from_millis(30));
     assert_eq!(referee.game().command(), Ok(GameCommand::Running), "a bad datagram changes nothing");
     assert_eq!(referee.counts, (2, 1));
+}
+
+#[test]
+fn a_brain_of_ours_drives_one_colour_inside_the_server() {
+    use host::{simulation::tournament::Side, strategy::Variant};
+    let (mut server, eyes) =
+        server_with(None, Some((Side::Variant(Variant::Full), proto::msg::TeamColor::Blue)));
+    let first = next_environment(&eyes).frame.expect("a frame");
+    for _ in 0..120 {
+        server.frame().expect("a frame");
+        let _ = next_environment(&eyes);
+    }
+    server.frame().expect("a frame");
+    let last = next_environment(&eyes).frame.expect("a frame");
+    let moved = |a: &[wire::Robot], b: &[wire::Robot]| {
+        a.iter().zip(b).map(|(p, q)| (p.x - q.x).hypot(p.y - q.y)).fold(0.0, f64::max)
+    };
+    assert!(moved(&first.robots_blue, &last.robots_blue) > 0.05, "blue, our brain inside, plays");
+    assert!(moved(&first.robots_yellow, &last.robots_yellow) < 0.01, "yellow, driven by nobody, stands");
 }

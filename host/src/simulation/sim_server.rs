@@ -16,16 +16,22 @@ use std::{
 };
 
 use prost::Message;
+use proto::msg::{GameCommand, GameState};
 use proto::{
     geom::FieldGeometry,
     msg::{CommandSet, TeamColor, WheelCommand},
 };
-use sim::{Opponent, OpponentTeam, Referee, RefereeConfig, RobotParams, RobotSetup, Setup, Sim, SimConfig};
+use sim::{OpponentTeam, Referee, RefereeConfig, RobotParams, RobotSetup, Setup, Sim, SimConfig};
 
-use crate::io::{
-    firasim::{self, Environment, Packet, wire},
-    radio::CommandPacker,
-    ssl,
+use super::{SimRadio, tournament::Side};
+use crate::{
+    Brain, BrainConfig,
+    io::{
+        firasim::{self, Environment, Packet, wire},
+        radio::CommandPacker,
+        ssl,
+    },
+    runtime,
 };
 
 /// How the server steps.
@@ -53,9 +59,9 @@ pub struct ServerConfig {
     pub field: FieldGeometry,
     /// Robots a team.
     pub robots: u8,
-    /// The simulator's team driving one colour (the other driven from outside), or none (both
-    /// from outside).
-    pub opponent: Option<(Opponent, TeamColor)>,
+    /// The team driving one colour inside the server (the other driven from outside): one of
+    /// the simulator's, or a brain of ours (a strategy variant); none: both from outside.
+    pub opponent: Option<(Side, TeamColor)>,
     /// Where the `Environment`s go (FIRASim's vision multicast by default).
     pub vision: SocketAddr,
     /// Where `Packet`s are taken (FIRASim's command port by default).
@@ -84,13 +90,22 @@ pub struct ServerStats {
     pub goals: [u32; 2],
 }
 
+/// The team inside the server.
+#[derive(Debug)]
+enum Inside {
+    /// One of the simulator's teams.
+    Sim(OpponentTeam),
+    /// A brain of ours over its own radio channel.
+    Brain { brain: Box<Brain>, packer: CommandPacker },
+}
+
 /// A FIRASim server over our simulator.
 #[derive(Debug)]
 pub struct SimServer {
     config: ServerConfig,
     sim: Sim,
     referee: Referee,
-    opponent: Option<OpponentTeam>,
+    opponent: Option<Inside>,
     packers: [CommandPacker; 2],
     vision: UdpSocket,
     commands: UdpSocket,
@@ -145,9 +160,23 @@ impl SimServer {
             yellow_starts_positive_x: false,
             ..RefereeConfig::default()
         };
-        let opponent = config
-            .opponent
-            .map(|(kind, team)| OpponentTeam::new(kind, team, config.field, RobotParams::VSS.model));
+        let sim_config = sim.config();
+        let opponent = config.opponent.map(|(side, team)| match side {
+            Side::Sim(kind) => {
+                Inside::Sim(OpponentTeam::new(kind, team, config.field, RobotParams::VSS.model))
+            }
+            Side::Variant(variant) => {
+                let mut c = BrainConfig {
+                    team,
+                    field: sim_config.field,
+                    robot: sim_config.robot.model,
+                    ..BrainConfig::default()
+                };
+                c.strategy.variant = variant;
+                c.world.ball.radius_m = sim_config.ball.radius;
+                Inside::Brain { brain: Box::new(Brain::new(c)), packer: CommandPacker::new(team as u8) }
+            }
+        });
         let commands = firasim::receiver(config.command)?;
         commands.set_nonblocking(true)?;
         let vision = firasim::sender(config.vision)?;
@@ -179,7 +208,7 @@ impl SimServer {
     fn outside(&self) -> impl Iterator<Item = TeamColor> + '_ {
         [TeamColor::Yellow, TeamColor::Blue]
             .into_iter()
-            .filter(|t| self.config.opponent.is_none_or(|(_, own)| own != *t))
+            .filter(|t| self.config.opponent.is_none_or(|(_, inside)| inside != *t))
     }
 
     /// The state now as FIRASim publishes it.
@@ -407,10 +436,24 @@ impl SimServer {
             let detections = self.sim.step();
             self.referee.step(&mut self.sim);
             if let Some(frame) = detections {
-                if let Some(opp) = &mut self.opponent {
-                    let sign = self.referee.attack_sign(opp.team());
-                    let bytes = opp.tick(&frame, sign);
-                    self.sim.send_radio(opp.team(), &bytes);
+                match &mut self.opponent {
+                    Some(Inside::Sim(opp)) => {
+                        let sign = self.referee.attack_sign(opp.team());
+                        let bytes = opp.tick(&frame, sign);
+                        self.sim.send_radio(opp.team(), &bytes);
+                    }
+                    Some(Inside::Brain { brain, packer }) => {
+                        let team = brain.config().team;
+                        let mut game =
+                            GameState::new(GameCommand::Running, self.referee.attack_sign(TeamColor::Yellow));
+                        [game.goals_yellow, game.goals_blue] =
+                            self.referee.score().map(|n| u16::try_from(n).unwrap_or(u16::MAX));
+                        let now = Some(self.sim.time());
+                        let mut radio = SimRadio { sim: &mut self.sim, team, packer };
+                        // The simulator's radio cannot fail.
+                        let _ = runtime::cycle(brain, &frame, now, &game, &mut radio);
+                    }
+                    None => {}
                 }
                 break;
             }
