@@ -76,6 +76,13 @@ enum Command {
         /// Seed of the first trial.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Fit on goto runs in FIRASim (or our sim-server) over its protocol instead of on our
+        /// simulator: `--firasim` with `firasim`'s `--color`, `--vision`, `--command`,
+        /// `--preset` and `--config`.
+        #[arg(long)]
+        firasim: bool,
+        #[command(flatten)]
+        fira: FitFiraArgs,
     },
     /// Play many seeded matches between two teams in parallel and print the table; or merge the
     /// JSON outputs of shards (`tournament merge A.json B.json ...`).
@@ -246,6 +253,26 @@ struct FirasimArgs {
     /// The match log to write (never over an existing file); default `logs/firasim-<ms>.mcap`.
     #[arg(long)]
     log: Option<PathBuf>,
+}
+
+/// `fit-time --firasim`'s link.
+#[derive(Debug, Clone, clap::Args)]
+struct FitFiraArgs {
+    /// Our colour in FIRASim.
+    #[arg(long, value_enum, default_value = "yellow")]
+    color: Color,
+    /// Where FIRASim publishes its `Environment`.
+    #[arg(long, default_value = host::io::firasim::VISION_ADDR)]
+    vision: std::net::SocketAddr,
+    /// FIRASim's command port.
+    #[arg(long, default_value = host::io::firasim::COMMAND_ADDR)]
+    command: std::net::SocketAddr,
+    /// The field: vss3 or vss5.
+    #[arg(long, default_value = "vss3")]
+    preset: String,
+    /// The brain's configuration (its `[robot]` and `[motion]`; default FIRASim's VSS robot).
+    #[arg(long)]
+    config: Option<PathBuf>,
 }
 
 /// `sim-server`'s options.
@@ -470,7 +497,13 @@ fn main() -> Result<()> {
             play::merge(&files, json, plot.as_deref())
         }
         Command::Tournament { merge: None, args } => play::tournament(&args),
-        Command::FitTime { trials, seed } => play::fit_time(trials, seed),
+        Command::FitTime { trials, seed, firasim, fira } => {
+            if firasim {
+                play::fit_time_firasim(trials, seed, &fira)
+            } else {
+                play::fit_time(trials, seed)
+            }
+        }
         Command::Calibrate { points, initial, out } => calibrate(&points, initial.as_deref(), out.as_deref()),
     }
 }
@@ -1251,7 +1284,7 @@ mod play {
     }
 
     pub fn fit_time(trials: u64, seed: u64) -> Result<()> {
-        use host::control::time_estimate::{Features, TimeEstimate};
+        use host::control::time_estimate::Features;
         const MOST_TRIALS: u64 = 100_000;
         ensure!((8..=MOST_TRIALS).contains(&trials), "--trials {trials}: expected 8 to {MOST_TRIALS}");
         let brain = BrainConfig::default();
@@ -1269,31 +1302,68 @@ mod play {
                 o.touched_s.map(|t| (o.features, t as f32))
             })
             .collect();
-        for (name, runs, current) in
-            [("pose", &poses, brain.motion.time_estimate), ("reach", &reaches, brain.motion.reach_estimate)]
-        {
-            ensure!(runs.len() >= 8, "only {} of {trials} {name} runs finished", runs.len());
-            let (fit_on, check_on) = runs.split_at(runs.len() / 2);
-            let fitted = TimeEstimate::fit(fit_on).map_err(anyhow::Error::msg)?;
-            let [c0, c1, c2, c3] = fitted.coefficients;
-            println!(
-                "{name}: {} of {trials} runs finished; fitted on {}, checked on {}",
-                runs.len(),
-                fit_on.len(),
-                check_on.len()
-            );
-            println!(
-                "  T-hat = {c0:.3} s + {c1:.3} s/m * d + {c2:.3} s/rad * |alpha| + {c3:.3} s/rad * |Delta|"
-            );
-            println!("  coefficients: [{c0:.3}, {c1:.3}, {c2:.3}, {c3:.3}]");
-            println!(
-                "  median relative error: {:.1} % on the fit half, {:.1} % held out (coefficients in use: {:.1} %)",
-                100.0 * fitted.median_relative_error(fit_on),
-                100.0 * fitted.median_relative_error(check_on),
-                100.0 * current.median_relative_error(check_on)
-            );
-        }
+        report_fit("pose", trials, &poses, brain.motion.time_estimate)?;
+        report_fit("reach", trials, &reaches, brain.motion.reach_estimate)
+    }
+
+    /// T̂ fitted on half of `runs` (of `trials` tried), checked on the other half against the
+    /// coefficients in use, `current`; printed.
+    fn report_fit(
+        name: &str,
+        trials: u64,
+        runs: &[(host::control::time_estimate::Features, f32)],
+        current: host::control::time_estimate::TimeEstimate,
+    ) -> Result<()> {
+        use host::control::time_estimate::TimeEstimate;
+        ensure!(runs.len() >= 8, "only {} of {trials} {name} runs finished", runs.len());
+        let (fit_on, check_on) = runs.split_at(runs.len() / 2);
+        let fitted = TimeEstimate::fit(fit_on).map_err(anyhow::Error::msg)?;
+        let [c0, c1, c2, c3] = fitted.coefficients;
+        println!(
+            "{name}: {} of {trials} runs finished; fitted on {}, checked on {}",
+            runs.len(),
+            fit_on.len(),
+            check_on.len()
+        );
+        println!("  T-hat = {c0:.3} s + {c1:.3} s/m * d + {c2:.3} s/rad * |alpha| + {c3:.3} s/rad * |Delta|");
+        println!("  coefficients: [{c0:.3}, {c1:.3}, {c2:.3}, {c3:.3}]");
+        println!(
+            "  median relative error: {:.1} % on the fit half, {:.1} % held out (coefficients in use: {:.1} %)",
+            100.0 * fitted.median_relative_error(fit_on),
+            100.0 * fitted.median_relative_error(check_on),
+            100.0 * current.median_relative_error(check_on)
+        );
         Ok(())
+    }
+
+    /// `fit-time --firasim`: goto runs over FIRASim's protocol, T̂ fitted to them.
+    pub fn fit_time_firasim(trials: u64, seed: u64, a: &super::FitFiraArgs) -> Result<()> {
+        use host::simulation::trials::{FIT_SEEDS, FiraLink, firasim_goto};
+        const MOST_TRIALS: u64 = 10_000;
+        ensure!((8..=MOST_TRIALS).contains(&trials), "--trials {trials}: expected 8 to {MOST_TRIALS}");
+        let (field, robots) = super::vss_preset(&a.preset)?;
+        let mut brain = match &a.config {
+            Some(p) => host::config::HostConfig::load(p).map_err(anyhow::Error::msg)?.brain,
+            None => BrainConfig { robot: host::geom::RobotModel::VSS, ..BrainConfig::default() },
+        };
+        brain.field = field;
+        let team = if a.color == super::Color::Yellow {
+            proto::msg::TeamColor::Yellow
+        } else {
+            proto::msg::TeamColor::Blue
+        };
+        let mut link =
+            FiraLink::open(a.vision, a.command, team, field, robots).map_err(anyhow::Error::msg)?;
+        let first = FIT_SEEDS.saturating_add(seed);
+        let mut poses = Vec::new();
+        for k in 0..trials {
+            let (features, arrived) =
+                firasim_goto(&mut link, first.saturating_add(k), brain).map_err(anyhow::Error::msg)?;
+            if let Some(t) = arrived {
+                poses.push((features, t as f32));
+            }
+        }
+        report_fit("pose (FIRASim)", trials, &poses, brain.motion.time_estimate)
     }
 
     pub fn sim_server(a: &super::SimServerArgs) -> Result<()> {
@@ -1477,6 +1547,9 @@ mod play {
         bail!(NO_SIM)
     }
     pub fn fit_time(_: u64, _: u64) -> Result<()> {
+        bail!(NO_SIM)
+    }
+    pub fn fit_time_firasim(_: u64, _: u64, _: &super::FitFiraArgs) -> Result<()> {
         bail!(NO_SIM)
     }
     pub fn tournament(_: &super::TournamentArgs) -> Result<()> {

@@ -366,3 +366,42 @@ fn a_brain_of_ours_drives_one_colour_inside_the_server() {
     assert!(moved(&first.robots_blue, &last.robots_blue) > 0.05, "blue, our brain inside, plays");
     assert!(moved(&first.robots_yellow, &last.robots_yellow) < 0.01, "yellow, driven by nobody, stands");
 }
+
+#[test]
+fn fit_time_fits_t_hat_on_goto_runs_over_firasims_protocol() {
+    let (vision, command) = (free_port(), free_port());
+    let (v, c) = (addr(vision).to_string(), addr(command).to_string());
+    let server = Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["sim-server", "--opponent", "idle", "--lockstep", "--vision", &v, "--command", &c])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run the server");
+    std::thread::sleep(Duration::from_millis(300));
+    let fit = Command::new(env!("CARGO_BIN_EXE_cmunited"))
+        .args(["fit-time", "--firasim", "--trials", "24", "--vision", &v, "--command", &c])
+        .output()
+        .expect("run fit-time");
+    kill_int(&server);
+    let server = server.wait_with_output().expect("the server");
+    let out = String::from_utf8_lossy(&fit.stdout);
+    assert!(fit.status.success(), "{}{out}", String::from_utf8_lossy(&fit.stderr));
+    assert!(server.status.success(), "{}", String::from_utf8_lossy(&server.stderr));
+    eprintln!("{out}");
+    // Most runs arrive and settle, and four finite coefficients come out.
+    let finished: u64 = out
+        .split("pose (FIRASim): ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .expect("the runs that finished");
+    assert!(finished >= 12, "{out}");
+    let coefficients: Vec<f64> = out
+        .split("coefficients: [")
+        .nth(1)
+        .and_then(|r| r.split(']').next())
+        .map(|r| r.split(", ").filter_map(|x| x.parse().ok()).collect())
+        .expect("the coefficients");
+    assert_eq!(coefficients.len(), 4, "{out}");
+    assert!(coefficients[1] > 0.1 && coefficients[1] < 10.0, "seconds a metre: {out}");
+}

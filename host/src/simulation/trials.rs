@@ -591,3 +591,168 @@ mod tests {
         assert!(corners > 5, "corners drawn: {corners}");
     }
 }
+
+/// A link to a FIRASim server (FIRASim itself, or our `sim-server`) for goto trials over its
+/// protocol: its `Environment`s in, our commands out, and replacements to put the robot at
+/// each trial's start.
+#[derive(Debug)]
+pub struct FiraLink {
+    vision: crate::io::firasim::FiraVision,
+    commands: crate::io::firasim::FiraCommands,
+    replace: std::net::UdpSocket,
+    to: std::net::SocketAddr,
+    team: TeamColor,
+    field: FieldGeometry,
+    robots: u8,
+}
+
+/// Frames a FIRASim goto trial waits after placing the robot, for the world model to settle.
+pub const FIRA_SETTLE_FRAMES: u32 = 15;
+
+impl FiraLink {
+    /// Listening on `vision`, sending to `command`, for `team` of `robots` on `field`.
+    ///
+    /// # Errors
+    /// A socket could not be bound (named).
+    pub fn open(
+        vision: std::net::SocketAddr,
+        command: std::net::SocketAddr,
+        team: TeamColor,
+        field: FieldGeometry,
+        robots: u8,
+    ) -> Result<Self, String> {
+        use crate::io::firasim::{FiraCommands, FiraVision, WHEEL_RADIUS_M, sender};
+        Ok(Self {
+            vision: FiraVision::open(vision, field, robots).map_err(|e| e.to_string())?,
+            commands: FiraCommands::open(command, team, WHEEL_RADIUS_M).map_err(|e| e.to_string())?,
+            replace: sender(command).map_err(|e| format!("{command}: {e}"))?,
+            to: command,
+            team,
+            field,
+            robots,
+        })
+    }
+
+    fn next(&mut self) -> Result<proto::msg::DetectionFrame, String> {
+        use crate::io::source::DetectionSource;
+        match self.vision.next_detections() {
+            Ok(Some(f)) => Ok(f),
+            Ok(None) => Err("FIRASim vision ended".into()),
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
+    /// Puts our robot 0 at `pose`, our others along our goal line and the ball in a corner.
+    fn place(&self, (p, heading): (Vec2, f32)) -> Result<(), String> {
+        use prost::Message;
+
+        use crate::io::firasim::wire;
+        let yellow = self.team == TeamColor::Yellow;
+        let robot = |id: u8, x: f32, y: f32, h: f32| wire::RobotReplacement {
+            position: Some(wire::Robot {
+                robot_id: u32::from(id),
+                x: f64::from(x),
+                y: f64::from(y),
+                orientation: f64::from(h.to_degrees()),
+                ..Default::default()
+            }),
+            yellowteam: yellow,
+            turnon: true,
+        };
+        let (hx, hy) = (self.field.half_length(), self.field.half_width());
+        let mut robots = vec![robot(0, p.x, p.y, heading)];
+        for id in 1..self.robots {
+            // Parked by the far side wall, out of the way.
+            let x = -hx + 0.1 + 0.12 * f32::from(id);
+            robots.push(robot(id, x, -hy + 0.05, 0.0));
+        }
+        let ball =
+            wire::BallReplacement { x: f64::from(hx - 0.03), y: f64::from(hy - 0.03), vx: 0.0, vy: 0.0 };
+        let packet =
+            wire::Packet { cmd: None, replace: Some(wire::Replacement { ball: Some(ball), robots }) };
+        self.replace
+            .send_to(&packet.encode_to_vec(), self.to)
+            .map(|_| ())
+            .map_err(|e| format!("{}: {e}", self.to))
+    }
+}
+
+/// A goto trial over FIRASim's protocol, drawn as [`goto`] draws its poses (on the link's field,
+/// for `brain`'s robot): our robot 0 put at the start by a replacement, then driven by `brain`
+/// to the target; the time it came there to stay (within [`GOTO_WITHIN_M`] and
+/// [`GOTO_WITHIN_RAD`], settled), on FIRASim's clock, with T̂'s features at the start.
+///
+/// # Errors
+/// The link failed.
+pub fn firasim_goto(
+    link: &mut FiraLink,
+    seed: u64,
+    brain: BrainConfig,
+) -> Result<(Features, Option<f64>), String> {
+    use crate::runtime;
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let robot = brain.robot;
+    let (start, target) = loop {
+        let (s, t) = (legal_pose(&mut rng, &link.field, &robot), legal_pose(&mut rng, &link.field, &robot));
+        if (t.0 - s.0).length() >= 0.3 {
+            break (s, t);
+        }
+    };
+    link.place(start)?;
+    let mut brain = crate::Brain::new(BrainConfig { team: link.team, field: link.field, ..brain });
+    for id in 0..link.robots {
+        let _ = brain.set_task(id, Task::Stop);
+    }
+    // The brain's tasks are in the frame where we attack +x: here the field's own, whatever
+    // FIRASim's goals are (a goto has no goal).
+    let yellow_attacks = if link.team == TeamColor::Yellow { 1.0 } else { -1.0 };
+    let game = proto::msg::GameState::new(proto::msg::GameCommand::Running, yellow_attacks);
+    // Still, while the world model learns where everything now is.
+    for _ in 0..FIRA_SETTLE_FRAMES {
+        let f = link.next()?;
+        runtime::cycle(&mut brain, &f, None, &game, &mut link.commands).map_err(|e| e.to_string())?;
+    }
+    let (t, th) = target;
+    let _ = brain.set_task(0, Task::Goto { target: t, heading: th });
+    let goal =
+        Goal { target: t, heading: Some(th), arrive_in_s: None, facing: Facing::Either, final_stage: false };
+    let first = link.next()?;
+    let here = first.robots().iter().find(|r| r.is(link.team) && r.id() == Some(0)).copied();
+    let pose = here.map_or(Pose { position: start.0, heading: start.1, reversing: false }, |r| Pose {
+        position: Vec2::new(r.x_m, r.y_m),
+        heading: r.heading().unwrap_or(start.1),
+        reversing: false,
+    });
+    let (features, _) = motion::chosen_features(&brain.config().motion, pose, &goal);
+    let t0 = first.t_capture_s;
+    let mut frame = first;
+    let (mut outside_at, mut track) = (0.0, Vec::new());
+    loop {
+        runtime::cycle(&mut brain, &frame, None, &game, &mut link.commands).map_err(|e| e.to_string())?;
+        let now = frame.t_capture_s - t0;
+        if let Some(r) = frame.robots().iter().find(|r| r.is(link.team) && r.id() == Some(0)) {
+            let p = Vec2::new(r.x_m, r.y_m);
+            let h = r.heading().unwrap_or(0.0);
+            if (p - t).length() > GOTO_WITHIN_M || wrap(h - th).abs() > GOTO_WITHIN_RAD {
+                outside_at = now;
+            }
+            track.push((now, p));
+        }
+        // There to stay: the trial can end (FIRASim runs at real time).
+        let held = |end: f64| {
+            track
+                .iter()
+                .filter(|s| s.0 >= end - SETTLE_S)
+                .all(|s| (s.1 - track[track.len() - 1].1).length() < SETTLE_M)
+        };
+        if now >= GOTO_LIMIT_S || (now - outside_at >= SETTLE_S && held(now)) {
+            break;
+        }
+        frame = link.next()?;
+    }
+    let end = track.last().map_or(0.0, |s| s.0);
+    let last = track.last().map_or(start.0, |s| s.1);
+    let settled = end - outside_at >= SETTLE_S
+        && track.iter().filter(|s| s.0 >= end - SETTLE_S).all(|s| (s.1 - last).length() < SETTLE_M);
+    Ok((features, settled.then_some(outside_at)))
+}
