@@ -405,3 +405,25 @@ fn fit_time_fits_t_hat_on_goto_runs_over_firasims_protocol() {
     assert_eq!(coefficients.len(), 4, "{out}");
     assert!(coefficients[1] > 0.1 && coefficients[1] < 10.0, "seconds a metre: {out}");
 }
+
+#[test]
+#[cfg_attr(
+    multicast_missing,
+    ignore = "multicast does not loop back on this machine (REQUIRE_MULTICAST=1 or CI runs it)"
+)]
+fn two_clients_on_one_machine_both_hear_firasims_multicast() {
+    use host::io::{firasim::FiraVision, source::DetectionSource};
+    // FIRASim's group, on a port of the test's own; two clients (one a colour) share it.
+    let group: SocketAddr = format!("224.0.0.1:{}", free_port()).parse().expect("addr");
+    let mut yellow = FiraVision::open(group, FieldGeometry::VSS3, 3).expect("the first client");
+    let mut blue = FiraVision::open(group, FieldGeometry::VSS3, 3).expect("the second, on the same port");
+    let (mut server, eyes) = server_and_eyes();
+    let env = next_environment(&eyes);
+    let fira = host::io::firasim::sender(group).expect("a sender");
+    fira.send_to(&env.encode_to_vec(), group).expect("published");
+    for client in [&mut yellow, &mut blue] {
+        let f = client.next_detections().expect("vision").expect("a frame");
+        assert_eq!(f.robots().len(), 6);
+    }
+    server.frame().expect("a frame");
+}
