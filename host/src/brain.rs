@@ -540,8 +540,16 @@ impl Brain {
             .take(MAX_ROBOTS)
             .copied()
             .collect();
-        let pinned: heapless::Vec<(u8, Role), MAX_ROBOTS> =
+        let mut pinned: heapless::Vec<(u8, Role), MAX_ROBOTS> =
             self.slots.iter().filter_map(|s| s.pinned.map(|r| (s.id, r))).collect();
+        // The goalkeeper the referee names (the SSL game controller does) keeps goal, unless a
+        // role is pinned already.
+        if let Some(g) = game.goalkeeper(c.team)
+            && ours.iter().any(|r| r.id == g)
+            && !pinned.iter().any(|&(id, role)| id == g || role == Role::Goalkeeper)
+        {
+            let _ = pinned.push((g, Role::Goalkeeper));
+        }
         let (yellow, blue) = (i32::from(game.goals_yellow), i32::from(game.goals_blue));
         let score_diff = if c.team == TeamColor::Yellow { yellow - blue } else { blue - yellow };
         let scene = Scene {
@@ -823,6 +831,32 @@ mod tests {
             brain.tick(&frame(f64::from(i) / 60.0), game);
         }
         brain.output().clone()
+    }
+
+    #[test]
+    fn the_goalkeeper_the_referee_names_keeps_goal() {
+        // Five of ours spread over the field; the one the referee names, far upfield, keeps goal.
+        let frame = |t: f64| {
+            let mut f = DetectionFrame::empty(0, t);
+            for id in 0..5u8 {
+                let x = -1.1 + 0.5 * f32::from(id);
+                f.push_robot(RobotDetection::new(TeamColor::Yellow, x, 0.3, Some(id), Some(0.0)));
+            }
+            f.set_ball(proto::msg::BallDetection { x_m: 0.2, y_m: -0.2, confidence: 1.0 });
+            f
+        };
+        let named = |g: u8| {
+            let mut b = Brain::default();
+            let game = GameState { goalkeeper_yellow: g, ..GameState::RUNNING };
+            for i in 0..30 {
+                b.tick(&frame(f64::from(i) / 60.0), &game);
+            }
+            b.team().roles().filter(|(_, r)| *r == Role::Goalkeeper).map(|(id, _)| id).collect::<Vec<_>>()
+        };
+        let unnamed = named(GameState::NO_GOALKEEPER);
+        assert!(unnamed.len() == 1 && unnamed[0] != 4, "unnamed: one near our goal, by T-hat: {unnamed:?}");
+        assert_eq!(named(4), vec![4], "named: that one, wherever it is");
+        assert_eq!(named(9), unnamed, "an id we do not have changes nothing");
     }
 
     #[test]

@@ -343,9 +343,30 @@ pub struct GameState {
     pub yellow_attacks: i8,
     /// The team a restart (a kickoff) is for: 0 none, 1 yellow, 2 blue.
     pub for_team: u8,
+    /// Yellow's goalkeeper as the referee names it ([`GameState::NO_GOALKEEPER`]: not named).
+    #[cfg_attr(feature = "serde", serde(default = "no_goalkeeper"))]
+    pub goalkeeper_yellow: u8,
+    /// Blue's goalkeeper as the referee names it.
+    #[cfg_attr(feature = "serde", serde(default = "no_goalkeeper"))]
+    pub goalkeeper_blue: u8,
+    /// 1 when `designated_x_mm` and `designated_y_mm` hold where the ball is to be placed (the
+    /// SSL game controller's designated position), 0 when not.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub designated: u8,
     /// Zero; keeps the layout free of padding.
     #[cfg_attr(feature = "serde", serde(skip))]
-    pub reserved: [u8; 1],
+    pub reserved: [u8; 2],
+    /// Where the ball is to be placed, mm (field frame), when `designated` is 1.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub designated_x_mm: i32,
+    /// Where the ball is to be placed, mm, when `designated` is 1.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub designated_y_mm: i32,
+}
+
+#[cfg(feature = "serde")]
+fn no_goalkeeper() -> u8 {
+    GameState::NO_GOALKEEPER
 }
 
 impl GameState {
@@ -356,8 +377,16 @@ impl GameState {
         command: GameCommand::Running as u8,
         yellow_attacks: 1,
         for_team: 0,
-        reserved: [0; 1],
+        goalkeeper_yellow: Self::NO_GOALKEEPER,
+        goalkeeper_blue: Self::NO_GOALKEEPER,
+        designated: 0,
+        reserved: [0; 2],
+        designated_x_mm: 0,
+        designated_y_mm: 0,
     };
+
+    /// A goalkeeper the referee has not named.
+    pub const NO_GOALKEEPER: u8 = u8::MAX;
 
     /// `command`, with yellow attacking the goal on the side `yellow_attacks` (+1: +x).
     pub fn new(command: GameCommand, yellow_attacks: f32) -> Self {
@@ -379,7 +408,7 @@ impl GameState {
     /// A number that is no command, a restart team that is none of 0, 1, 2, or reserved bytes
     /// that are not zero.
     pub fn command(&self) -> Result<GameCommand, MsgError> {
-        if self.reserved != [0; 1] {
+        if self.reserved != [0; 2] || self.designated > 1 {
             return Err(MsgError::Reserved { index: 255 });
         }
         if self.for_team > 2 {
@@ -395,6 +424,18 @@ impl GameState {
             2 => Some(TeamColor::Blue),
             _ => None,
         }
+    }
+
+    /// `team`'s goalkeeper, when the referee names one.
+    pub fn goalkeeper(&self, team: TeamColor) -> Option<u8> {
+        let id = if team == TeamColor::Yellow { self.goalkeeper_yellow } else { self.goalkeeper_blue };
+        (id != Self::NO_GOALKEEPER).then_some(id)
+    }
+
+    /// Where the referee wants the ball placed, m (field frame), when it says.
+    pub fn designated_position(&self) -> Option<(f32, f32)> {
+        (self.designated == 1)
+            .then(|| (self.designated_x_mm as f32 / 1000.0, self.designated_y_mm as f32 / 1000.0))
     }
 
     /// +1 when `team` attacks the goal at +x, -1 when the one at -x; checked.

@@ -413,6 +413,20 @@ pub struct FiraVision {
     stats: VisionStats,
     last_game: GameState,
     stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// FIRASim's field was found other than ours (told once).
+    field_differs: bool,
+}
+
+/// Whether FIRASim's `field` is not `ours` (by more than a centimetre anywhere).
+pub fn field_differs(field: &wire::Field, ours: &FieldGeometry) -> bool {
+    [
+        (field.length, ours.length),
+        (field.width, ours.width),
+        (field.goal_width, ours.goal_width),
+        (field.goal_depth, ours.goal_depth),
+    ]
+    .iter()
+    .any(|&(theirs, ours)| (theirs - f64::from(ours)).abs() > 0.01)
 }
 
 impl FiraVision {
@@ -435,6 +449,7 @@ impl FiraVision {
             stats: VisionStats::default(),
             last_game: game(&Environment::default()),
             stop: None,
+            field_differs: false,
         })
     }
 
@@ -487,9 +502,26 @@ impl DetectionSource for FiraVision {
                     });
                 }
             };
-            let frame = Environment::decode(&self.buf[..n])
-                .map_err(|e| Refused::NotEnvironment(e.to_string()))
-                .and_then(|env| Ok((detections(&env, &self.field, self.robots)?, game(&env))));
+            let env = Environment::decode(&self.buf[..n]).map_err(|e| Refused::NotEnvironment(e.to_string()));
+            if let Ok(Some(f)) = env.as_ref().map(|e| e.field)
+                && !self.field_differs
+                && field_differs(&f, &self.field)
+            {
+                self.field_differs = true;
+                let ours = &self.field;
+                tracing::warn!(
+                    "FIRASim's field is {:.3} x {:.3} m, goals {:.3} x {:.3} m; we play on {:.3} x {:.3} m, goals {:.3} x {:.3} m (--preset)",
+                    f.length,
+                    f.width,
+                    f.goal_width,
+                    f.goal_depth,
+                    ours.length,
+                    ours.width,
+                    ours.goal_width,
+                    ours.goal_depth
+                );
+            }
+            let frame = env.and_then(|env| Ok((detections(&env, &self.field, self.robots)?, game(&env))));
             match frame {
                 Ok((frame, game)) => {
                     self.stats.frames += 1;
@@ -656,6 +688,14 @@ mod tests {
         let c0 = c.robot_commands[0];
         assert_eq!((c0.id, c0.yellowteam), (0, false));
         assert!((c0.wheel_left - 10.0).abs() < 1e-4 && (c0.wheel_right + 20.0).abs() < 1e-4, "{c0:?}");
+    }
+
+    #[test]
+    fn a_field_other_than_ours_is_noticed() {
+        let vss3 = wire::Field { length: 1.5, width: 1.3, goal_width: 0.4, goal_depth: 0.1 };
+        assert!(!field_differs(&vss3, &FieldGeometry::VSS3));
+        assert!(field_differs(&vss3, &FieldGeometry::VSS5));
+        assert!(field_differs(&wire::Field { goal_depth: 0.15, ..vss3 }, &FieldGeometry::VSS3));
     }
 
     #[test]

@@ -328,6 +328,11 @@ impl MatchLog {
                     ("goals_blue", integer),
                     ("yellow_attacks", integer),
                     ("for_team", integer),
+                    ("goalkeeper_yellow", integer),
+                    ("goalkeeper_blue", integer),
+                    ("designated", integer),
+                    ("designated_x_mm", integer),
+                    ("designated_y_mm", integer),
                 ],
             )?,
             channel(

@@ -573,12 +573,22 @@ pub fn game_state(r: &wire::Referee, before: GameState) -> Result<GameState, Ref
         Some(false) => -1,
         None => before.yellow_attacks,
     };
+    let keeper = |id: u32| u8::try_from(id).ok().filter(|id| *id != GameState::NO_GOALKEEPER);
+    let (designated, x_mm, y_mm) = match r.designated_position {
+        Some(p) if p.x.is_finite() && p.y.is_finite() => (1, p.x.round() as i32, p.y.round() as i32),
+        _ => (0, 0, 0),
+    };
     let state = GameState {
         command: command as u8,
         for_team: 0,
         yellow_attacks,
         goals_yellow: u16::try_from(r.yellow.score).unwrap_or(u16::MAX),
         goals_blue: u16::try_from(r.blue.score).unwrap_or(u16::MAX),
+        goalkeeper_yellow: keeper(r.yellow.goalkeeper).unwrap_or(GameState::NO_GOALKEEPER),
+        goalkeeper_blue: keeper(r.blue.goalkeeper).unwrap_or(GameState::NO_GOALKEEPER),
+        designated,
+        designated_x_mm: x_mm,
+        designated_y_mm: y_mm,
         ..before
     };
     Ok(team.map_or(state, |t| state.for_team(t)))
@@ -750,7 +760,7 @@ mod tests {
     #[test]
     fn the_game_controllers_commands_become_our_game_state() {
         use wire::RefereeCommand as C;
-        let team = |score: u32| wire::TeamInfo { name: "t".into(), score, goalkeeper: 0 };
+        let team = |score: u32| wire::TeamInfo { name: "t".into(), score, goalkeeper: score + 2 };
         let msg = |c: C, blue_positive: Option<bool>| wire::Referee {
             packet_timestamp: 1,
             stage: 1,
@@ -766,6 +776,15 @@ mod tests {
         let k = game_state(&msg(C::PrepareKickoffBlue, Some(true)), before).expect("a state");
         assert_eq!((k.command(), k.restart_team()), (Ok(GameCommand::Kickoff), Some(TeamColor::Blue)));
         assert_eq!((k.goals_yellow, k.goals_blue, k.yellow_attacks), (2, 1, 1));
+        assert_eq!((k.goalkeeper(TeamColor::Yellow), k.goalkeeper(TeamColor::Blue)), (Some(4), Some(3)));
+        assert_eq!(k.designated_position(), None);
+        let placing = wire::Referee {
+            designated_position: Some(wire::Point { x: 1500.0, y: -250.0 }),
+            ..msg(C::BallPlacementBlue, None)
+        };
+        let g = game_state(&placing, before).expect("a state");
+        assert_eq!(g.designated_position(), Some((1.5, -0.25)), "mm into m");
+        assert_eq!(g.command(), Ok(GameCommand::Stop));
         let p = game_state(&msg(C::PreparePenaltyYellow, Some(false)), before).expect("a state");
         assert_eq!(
             (p.command(), p.restart_team(), p.yellow_attacks),
