@@ -262,7 +262,7 @@ fn vssreferee_commands_change_the_game_state_and_a_restart_gets_our_placement() 
     let frame = p.world.expect("a frame");
     assert_eq!((frame.team_color, frame.robots.len()), (wire::Color::Blue as i32, 3));
     assert!(frame.robots.iter().all(|r| r.x < 0.0), "{frame:?}");
-    assert!(frame.robots[0].x < -0.69, "the keeper on our line: {frame:?}");
+    assert!(frame.robots[0].x < -0.6, "the keeper in our goal area: {frame:?}");
     // Game on, then a datagram that is not a command (the game stays), then halt.
     call(wire::Foul::GameOn, wire::Color::None);
     assert_eq!(referee.game().command(), Ok(GameCommand::Running));

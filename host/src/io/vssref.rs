@@ -199,27 +199,130 @@ pub fn game_state(cmd: &wire::Command, before: GameState) -> Result<GameState, R
     })
 }
 
-/// Our placement for a restart called by `state`: [`placement`]'s poses (attack frame) for
-/// our `n` robots, turned into VSSReferee's frame (we attack −x as yellow, +x as blue) with
-/// orientations in degrees.
+/// The free-ball marks' distance in from the goal lines and from the side walls, m
+/// (VSSReferee's `FBMarkX` 0.375 and the 0.25 that gives its 0.40 on the 3 v 3 field).
+pub const FREE_BALL_MARK_M: (f32, f32) = (0.375, 0.25);
+
+/// The goal area's depth and half width, m (VSSReferee's goal-kick spot is its corner).
+pub const GOAL_AREA_M: (f32, f32) = (0.15, 0.35);
+
+/// Where VSSReferee puts the ball for `state`'s restart, in the frame where `team` attacks +x
+/// (`quadrant` for a free ball, in the field's frame). VSSReferee's `getBallPlaceByFoul`: the
+/// centre for a kickoff, the penalty mark before the goal the kicking team attacks (a free kick
+/// the same), the kicking team's own goal-area corner for a goal kick, the quadrant's mark
+/// for a free ball.
+pub fn ball_place(
+    state: &GameState,
+    team: TeamColor,
+    quadrant: wire::Quadrant,
+    field: &FieldGeometry,
+) -> (f32, f32) {
+    let sign = state.attack_sign(team).unwrap_or(1.0);
+    let ours = state.restart_team() == Some(team);
+    let toward = if ours { 1.0 } else { -1.0 };
+    let (hx, hy) = (field.half_length(), field.half_width());
+    match state.command() {
+        Ok(GameCommand::PenaltyKick | GameCommand::FreeKick) => (toward * (hx - FREE_BALL_MARK_M.0), 0.0),
+        Ok(GameCommand::GoalKick) => (-toward * (hx - GOAL_AREA_M.0), GOAL_AREA_M.1),
+        Ok(GameCommand::FreeBall) => {
+            let (qx, qy) = match quadrant {
+                wire::Quadrant::Quadrant1 => (1.0, 1.0),
+                wire::Quadrant::Quadrant2 => (-1.0, 1.0),
+                wire::Quadrant::Quadrant3 => (-1.0, -1.0),
+                wire::Quadrant::Quadrant4 | wire::Quadrant::NoQuadrant => (1.0, -1.0),
+            };
+            (sign * qx * (hx - FREE_BALL_MARK_M.0), sign * qy * (hy - FREE_BALL_MARK_M.1))
+        }
+        _ => (0.0, 0.0),
+    }
+}
+
+/// Our robots' places for `state`'s restart in the frame where we attack +x (our goal at −x),
+/// after VSSReferee's own default placements (`replacer.cpp`, given as distances from the lines
+/// so that they fit the 5 v 5 field too): the keeper (robot 0) in our goal area, the attacker
+/// (1) where it takes our restart or out of the way of theirs, the supporter (2) clear of both;
+/// more robots on the kickoff places. All face the ball but the keeper, which faces up the
+/// field. VSSReferee checks only that no two robots stand within 1.1 robot lengths.
+pub fn restart_places(
+    state: &GameState,
+    team: TeamColor,
+    quadrant: wire::Quadrant,
+    n: usize,
+    field: &FieldGeometry,
+    robot: &RobotModel,
+) -> Vec<(crate::geom::Vec2, f32)> {
+    use crate::geom::Vec2;
+    let (hx, hy) = (field.half_length(), field.half_width());
+    let ours = state.restart_team() == Some(team);
+    let (bx, by) = ball_place(state, team, quadrant, field);
+    let ball = Vec2::new(bx, by);
+    let side = if by < 0.0 { -1.0 } else { 1.0 };
+    let keeper_x = -(hx - 2.0 * robot.half_size_m);
+    let behind = 2.0 * robot.half_size_m + 0.02;
+    let (keeper, attacker, supporter) = match (state.command(), ours) {
+        (Ok(GameCommand::PenaltyKick | GameCommand::FreeKick), true) => {
+            (Vec2::new(keeper_x, 0.0), Vec2::new(bx - behind, 0.0), Vec2::new(-0.1, 0.4 * hy / 0.65))
+        }
+        // Theirs: the keeper on our goal line, the others in their half.
+        (Ok(GameCommand::PenaltyKick | GameCommand::FreeKick), false) => (
+            Vec2::new(-(hx - robot.half_size_m), 0.0),
+            Vec2::new(0.1, 0.25 * hy / 0.65),
+            Vec2::new(0.1, -0.4 * hy / 0.65),
+        ),
+        // Ours: the keeper beside the ball to take it.
+        (Ok(GameCommand::GoalKick), true) => (
+            Vec2::new(bx - behind, by - side * 0.08),
+            Vec2::new(-(hx - 0.30), -0.32 * side),
+            Vec2::new(-(hx - 0.45), 0.47 * hy / 0.65 * -side),
+        ),
+        (Ok(GameCommand::GoalKick), false) => {
+            (Vec2::new(keeper_x, 0.0), Vec2::new(-0.225, 0.10), Vec2::new(-0.15, -0.32 * hy / 0.65))
+        }
+        // A free ball: our attacker faces it from our goal's side, 0.2 m off.
+        (Ok(GameCommand::FreeBall), _) => {
+            (Vec2::new(keeper_x, 0.0), Vec2::new(bx - 0.2, by), Vec2::new(-0.1, -side * 0.2))
+        }
+        // A kickoff (and anything else): ours close behind the ball, theirs out of the circle.
+        _ => (
+            Vec2::new(keeper_x, 0.0),
+            Vec2::new(if ours { -behind } else { -0.25 }, 0.0),
+            Vec2::new(-0.4 * hx / 0.75, 0.25 * hy / 0.65),
+        ),
+    };
+    let face = |p: Vec2| (ball.y - p.y).atan2(ball.x - p.x);
+    let mut out = vec![(keeper, 0.0), (attacker, face(attacker)), (supporter, face(supporter))];
+    // More robots on the kickoff places (in their half at their penalty, out of our area).
+    let their_penalty =
+        !ours && matches!(state.command(), Ok(GameCommand::PenaltyKick | GameCommand::FreeKick));
+    let more = placement(&RestartConfig::default(), field, robot, n.max(3), false);
+    out.extend(more.iter().skip(3).map(|&(p, _)| {
+        let p = if their_penalty { Vec2::new(-p.x, p.y) } else { p };
+        (p, face(p))
+    }));
+    out.truncate(n);
+    out
+}
+
+/// Our placement for `state`'s restart: [`restart_places`] for our `n` robots, turned into
+/// VSSReferee's frame (a half turn when we attack −x), orientations in degrees.
 pub fn our_placement(
     state: &GameState,
+    quadrant: wire::Quadrant,
     team: TeamColor,
     n: usize,
     field: &FieldGeometry,
     robot: &RobotModel,
 ) -> wire::Placement {
-    let ours = state.command() == Ok(GameCommand::Kickoff) && state.restart_team() == Some(team);
     let sign = state.attack_sign(team).unwrap_or(1.0);
-    let robots = placement(&RestartConfig::default(), field, robot, n, ours)
+    let robots = restart_places(state, team, quadrant, n, field, robot)
         .iter()
         .enumerate()
         .map(|(id, (at, heading))| {
-            let h = if sign > 0.0 { *heading } else { core::f32::consts::PI - heading };
+            let h = if sign > 0.0 { *heading } else { heading + core::f32::consts::PI };
             wire::Robot {
                 robot_id: id as u32,
                 x: f64::from(sign * at.x),
-                y: f64::from(at.y),
+                y: f64::from(sign * at.y),
                 orientation: f64::from(proto::geom::wrap_angle(h).to_degrees()),
             }
         })
@@ -242,6 +345,7 @@ pub struct VssReferee {
     field: FieldGeometry,
     robot: RobotModel,
     state: GameState,
+    quadrant: wire::Quadrant,
     buf: Vec<u8>,
     /// Commands taken, datagrams refused, placements sent.
     pub counts: (u64, u64, u64),
@@ -272,6 +376,7 @@ impl VssReferee {
             field,
             robot,
             state: GameState::new(GameCommand::Halt, -1.0),
+            quadrant: wire::Quadrant::NoQuadrant,
             buf: vec![0; 4096],
             counts: (0, 0, 0),
         })
@@ -285,12 +390,13 @@ impl VssReferee {
     fn take(&mut self, n: usize) -> Result<(), Refused> {
         let cmd = wire::Command::decode(&self.buf[..n]).map_err(|e| Refused::NotCommand(e.to_string()))?;
         let next = game_state(&cmd, self.state)?;
+        let quadrant = wire::Quadrant::try_from(cmd.foul_quadrant).unwrap_or(wire::Quadrant::NoQuadrant);
         let restart = !matches!(
             next.command(),
             Ok(GameCommand::Running | GameCommand::Stop | GameCommand::Halt) | Err(_)
         );
-        if restart && next != self.state {
-            let p = our_placement(&next, self.team, self.robots, &self.field, &self.robot);
+        if restart && (next != self.state || quadrant != self.quadrant) {
+            let p = our_placement(&next, quadrant, self.team, self.robots, &self.field, &self.robot);
             match self.placements.send_to(&p.encode_to_vec(), self.placement_addr) {
                 Ok(_) => self.counts.2 += 1,
                 Err(e) => {
@@ -301,7 +407,7 @@ impl VssReferee {
         if next != self.state {
             tracing::info!("VSSReferee: {:?}", next.command());
         }
-        self.state = next;
+        (self.state, self.quadrant) = (next, quadrant);
         Ok(())
     }
 }
@@ -384,30 +490,79 @@ mod tests {
     }
 
     #[test]
-    fn our_placement_is_in_our_half_out_of_the_centre_circle_with_the_keeper_on_our_line() {
-        let f = FieldGeometry::VSS3;
+    fn our_places_for_every_restart_keep_apart_on_the_field_the_keeper_in_our_area() {
+        use crate::geom::Vec2;
         let r = RobotModel::VSS;
-        for team in [TeamColor::Yellow, TeamColor::Blue] {
-            for kicker in [TeamColor::Yellow, TeamColor::Blue] {
-                let state = GameState::new(GameCommand::Kickoff, -1.0).for_team(kicker);
-                let p = our_placement(&state, team, 3, &f, &r);
-                let frame = p.world.expect("a frame");
-                assert_eq!(frame.team_color, if team == TeamColor::Yellow { 1 } else { 0 });
-                assert_eq!(frame.robots.len(), 3);
-                // Our half: +x for yellow (it attacks −x).
-                let own = if team == TeamColor::Yellow { 1.0 } else { -1.0 };
-                let keeper = frame.robots[0];
-                assert!(own * keeper.x > f64::from(f.half_length()) - 0.06, "{keeper:?}");
-                for rb in &frame.robots {
-                    assert!(own * rb.x > 0.0, "{team:?}: {rb:?} in our half");
-                    let d = rb.x.hypot(rb.y);
-                    let kicking = kicker == team && rb.robot_id == 1;
-                    assert!(kicking || d > 0.25, "{team:?}: {rb:?} out of the centre circle");
-                    assert!(rb.orientation.abs() <= 180.0, "degrees: {rb:?}");
+        let commands = [
+            GameCommand::Kickoff,
+            GameCommand::PenaltyKick,
+            GameCommand::FreeKick,
+            GameCommand::GoalKick,
+            GameCommand::FreeBall,
+        ];
+        let quadrants = [
+            wire::Quadrant::Quadrant1,
+            wire::Quadrant::Quadrant2,
+            wire::Quadrant::Quadrant3,
+            wire::Quadrant::Quadrant4,
+        ];
+        for (f, n) in [(FieldGeometry::VSS3, 3), (FieldGeometry::VSS5, 5)] {
+            for c in commands {
+                for (team, kicker) in [
+                    (TeamColor::Yellow, TeamColor::Yellow),
+                    (TeamColor::Yellow, TeamColor::Blue),
+                    (TeamColor::Blue, TeamColor::Blue),
+                    (TeamColor::Blue, TeamColor::Yellow),
+                ] {
+                    for q in quadrants {
+                        let state = GameState::new(c, -1.0).for_team(kicker);
+                        let places = restart_places(&state, team, q, n, &f, &r);
+                        let (bx, by) = ball_place(&state, team, q, &f);
+                        let ball = Vec2::new(bx, by);
+                        let what =
+                            format!("{c:?} for {kicker:?}, we {team:?}, {q:?}, {n} a side: {places:?}");
+                        assert_eq!(places.len(), n, "{what}");
+                        for (k, (p, _)) in places.iter().enumerate() {
+                            // Inside the walls at any heading; the keeper may stand on its
+                            // goal line, in the mouth.
+                            let e = 2.0f32.sqrt() * r.half_size_m;
+                            let reach_x =
+                                if k == 0 && p.y.abs() < f.half_goal() - e { r.half_size_m } else { e };
+                            assert!(
+                                p.x.abs() <= f.half_length() - reach_x + 1e-3
+                                    && p.y.abs() <= f.half_width() - e + 1e-3,
+                                "on the field: {what}"
+                            );
+                            // VSSReferee halts on two robots within 1.1 robot lengths.
+                            for (q2, _) in &places[k + 1..] {
+                                assert!((*p - *q2).length() > 1.1 * 2.0 * r.half_size_m, "apart: {what}");
+                            }
+                            // Not on the ball (ours taking it stand a body behind it).
+                            assert!((*p - ball).length() > r.half_size_m + 0.0215, "off the ball: {what}");
+                        }
+                        let keeper = places[0].0;
+                        assert!(
+                            keeper.x < -(f.half_length() - GOAL_AREA_M.0) && keeper.y.abs() < GOAL_AREA_M.1,
+                            "keeper in our area: {what}"
+                        );
+                        if kicker != team && matches!(c, GameCommand::PenaltyKick) {
+                            assert!(
+                                places[1..].iter().all(|(p, _)| p.x > 0.0),
+                                "their penalty: ours in their half: {what}"
+                            );
+                        }
+                        if c == GameCommand::Kickoff {
+                            assert!(places.iter().all(|(p, _)| p.x < 0.0), "a kickoff: our half: {what}");
+                        }
+                    }
                 }
-                // The keeper faces the other goal.
-                assert!((keeper.orientation - if own > 0.0 { 180.0 } else { 0.0 }).abs() < 1.0, "{keeper:?}");
             }
         }
+        // Into VSSReferee's frame: yellow attacks -x there, so our keeper stands at +x, facing -x.
+        let state = GameState::new(GameCommand::Kickoff, -1.0).for_team(TeamColor::Blue);
+        let p =
+            our_placement(&state, wire::Quadrant::NoQuadrant, TeamColor::Yellow, 3, &FieldGeometry::VSS3, &r);
+        let keeper = p.world.expect("a frame").robots[0];
+        assert!(keeper.x > 0.6 && (keeper.orientation.abs() - 180.0).abs() < 1.0, "{keeper:?}");
     }
 }
