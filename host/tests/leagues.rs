@@ -302,7 +302,7 @@ fn the_sim_servers_ssl_vision_packets_make_our_detection_frames() {
     assert!((g.length - 1.5).abs() < 1e-6 && (g.goal_width - 0.4).abs() < 1e-6, "{g:?}");
     server.frame().expect("a frame");
     assert!(vision.next_detections().expect("vision").is_some(), "a frame a frame");
-    assert_eq!(vision.refused, 0);
+    assert_eq!(vision.refused(), 0);
 }
 
 #[test]
@@ -419,7 +419,7 @@ fn two_clients_on_one_machine_both_hear_firasims_multicast() {
     let mut blue = FiraVision::open(group, FieldGeometry::VSS3, 3).expect("the second, on the same port");
     let (mut server, eyes) = server_and_eyes();
     let env = next_environment(&eyes);
-    let fira = host::io::firasim::sender(group).expect("a sender");
+    let fira = host::io::udp::sender(group).expect("a sender");
     fira.send_to(&env.encode_to_vec(), group).expect("published");
     for client in [&mut yellow, &mut blue] {
         let f = client.next_detections().expect("vision").expect("a frame");

@@ -13,10 +13,7 @@
 //! the wheels' angular speeds, rad/s (a surface speed over [`WHEEL_RADIUS_M`]), and a
 //! [`RobotReplacement`]'s orientation is in **degrees**.
 
-use std::{
-    net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket},
-    time::Duration,
-};
+use std::net::{SocketAddr, UdpSocket};
 
 use proto::{
     geom::FieldGeometry,
@@ -27,6 +24,7 @@ use super::{
     camera::SourceError,
     sink::{CommandSink, SinkError, SinkReport},
     source::DetectionSource,
+    udp::{Datagrams, sender},
 };
 
 /// Where FIRASim publishes its [`Environment`] by default (its `VisionMulticastAddr` and
@@ -40,9 +38,6 @@ pub const COMMAND_ADDR: &str = "127.0.0.1:20011";
 /// The radius of FIRASim's VSS robot's wheels, m (robocin/FIRASim `config/Parsian.ini`,
 /// `WheelRadius`; rSoccer's client divides by the same 0.026).
 pub const WHEEL_RADIUS_M: f32 = 0.026;
-
-/// The largest datagram we read or write, bytes (a 5 v 5 `Environment` is some 700).
-const MAX_DATAGRAM: usize = 16 * 1024;
 
 /// FIRASim's protobuf messages.
 pub mod wire {
@@ -354,44 +349,6 @@ pub fn commands(set: &CommandSet, team: TeamColor, wheel_radius_m: f32) -> Comma
     Commands { robot_commands }
 }
 
-/// A UDP socket bound to `addr` to receive on: a multicast group is joined on every interface
-/// (the port shared, so a client of each colour can run on one machine), a unicast address is
-/// bound as it is.
-///
-/// # Errors
-/// The address cannot be bound (in use, not this machine's), named.
-pub fn receiver(addr: SocketAddr) -> Result<UdpSocket, std::io::Error> {
-    use socket2::{Domain, Protocol, Socket, Type};
-    let named = |e: std::io::Error| std::io::Error::new(e.kind(), format!("{addr}: {e}"));
-    let socket = Socket::new(Domain::for_address(addr), Type::DGRAM, Some(Protocol::UDP)).map_err(named)?;
-    match addr {
-        SocketAddr::V4(v4) if v4.ip().is_multicast() => {
-            socket.set_reuse_address(true).map_err(named)?;
-            let any = SocketAddrV4::new(Ipv4Addr::UNSPECIFIED, v4.port());
-            socket.bind(&SocketAddr::V4(any).into()).map_err(named)?;
-            socket.join_multicast_v4(v4.ip(), &Ipv4Addr::UNSPECIFIED).map_err(named)?;
-        }
-        _ => socket.bind(&addr.into()).map_err(named)?,
-    }
-    Ok(socket.into())
-}
-
-/// A UDP socket to send to `to` from (multicast stays on this machine unless a router
-/// forwards it: its TTL is 1).
-///
-/// # Errors
-/// No socket could be made.
-pub fn sender(to: SocketAddr) -> Result<UdpSocket, std::io::Error> {
-    let from: SocketAddr =
-        if to.is_ipv4() { "0.0.0.0:0" } else { "[::]:0" }.parse().map_err(std::io::Error::other)?;
-    let socket = UdpSocket::bind(from)?;
-    if to.ip().is_multicast() {
-        socket.set_multicast_loop_v4(true)?;
-        socket.set_multicast_ttl_v4(1)?;
-    }
-    Ok(socket)
-}
-
 /// What a [`FiraVision`] refused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct VisionStats {
@@ -406,13 +363,11 @@ pub struct VisionStats {
 /// and a detail each time), never a tick of the brain.
 #[derive(Debug)]
 pub struct FiraVision {
-    socket: UdpSocket,
+    datagrams: Datagrams,
     field: FieldGeometry,
     robots: u8,
-    buf: Vec<u8>,
-    stats: VisionStats,
+    frames: u64,
     last_game: GameState,
-    stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// FIRASim's field was found other than ours (told once).
     field_differs: bool,
 }
@@ -435,33 +390,25 @@ impl FiraVision {
     /// # Errors
     /// The address cannot be bound (named).
     pub fn open(addr: SocketAddr, field: FieldGeometry, robots: u8) -> Result<Self, SourceError> {
-        let failed = |e: std::io::Error| SourceError::Capture {
-            device: format!("FIRASim vision {addr}").into(),
-            reason: e.to_string(),
-        };
-        let socket = receiver(addr).map_err(failed)?;
-        socket.set_read_timeout(Some(Duration::from_millis(50))).map_err(failed)?;
         Ok(Self {
-            socket,
+            datagrams: Datagrams::open(addr, "FIRASim vision")?,
             field,
             robots,
-            buf: vec![0; MAX_DATAGRAM],
-            stats: VisionStats::default(),
+            frames: 0,
             last_game: game(&Environment::default()),
-            stop: None,
             field_differs: false,
         })
     }
 
     /// Ends the source (`Ok(None)`) once `stop` is set (Ctrl-C), checked while it waits.
     pub fn with_stop(mut self, stop: std::sync::Arc<std::sync::atomic::AtomicBool>) -> Self {
-        self.stop = Some(stop);
+        self.datagrams = self.datagrams.with_stop(stop);
         self
     }
 
     /// What it took and refused so far.
     pub fn stats(&self) -> VisionStats {
-        self.stats
+        VisionStats { frames: self.frames, refused: self.datagrams.refused }
     }
 
     /// The game state of the last good `Environment` (its score).
@@ -471,7 +418,27 @@ impl FiraVision {
 
     /// The address it listens on.
     pub fn local_addr(&self) -> Option<SocketAddr> {
-        self.socket.local_addr().ok()
+        self.datagrams.local_addr()
+    }
+
+    /// Tells once that FIRASim's field is not ours.
+    fn compare_field(&mut self, f: &wire::Field) {
+        if self.field_differs || !field_differs(f, &self.field) {
+            return;
+        }
+        self.field_differs = true;
+        let ours = &self.field;
+        tracing::warn!(
+            "FIRASim's field is {:.3} x {:.3} m, goals {:.3} x {:.3} m; we play on {:.3} x {:.3} m, goals {:.3} x {:.3} m (--preset)",
+            f.length,
+            f.width,
+            f.goal_width,
+            f.goal_depth,
+            ours.length,
+            ours.width,
+            ours.goal_width,
+            ours.goal_depth
+        );
     }
 }
 
@@ -479,63 +446,18 @@ impl DetectionSource for FiraVision {
     fn next_detections(&mut self) -> Result<Option<DetectionFrame>, SourceError> {
         use prost::Message;
         loop {
-            if self.stop.as_ref().is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
-                return Ok(None);
+            let Some(bytes) = self.datagrams.wait()? else { return Ok(None) };
+            let env = Environment::decode(bytes).map_err(|e| Refused::NotEnvironment(e.to_string()));
+            if let Ok(Some(f)) = env.as_ref().map(|e| e.field) {
+                self.compare_field(&f);
             }
-            let n = match self.socket.recv(&mut self.buf) {
-                Ok(n) => n,
-                // A timeout, or a signal (Ctrl-C): the stop flag is looked at again.
-                Err(e)
-                    if matches!(
-                        e.kind(),
-                        std::io::ErrorKind::WouldBlock
-                            | std::io::ErrorKind::TimedOut
-                            | std::io::ErrorKind::Interrupted
-                    ) =>
-                {
-                    continue;
-                }
-                Err(e) => {
-                    return Err(SourceError::Capture {
-                        device: "FIRASim vision".into(),
-                        reason: e.to_string(),
-                    });
-                }
-            };
-            let env = Environment::decode(&self.buf[..n]).map_err(|e| Refused::NotEnvironment(e.to_string()));
-            if let Ok(Some(f)) = env.as_ref().map(|e| e.field)
-                && !self.field_differs
-                && field_differs(&f, &self.field)
-            {
-                self.field_differs = true;
-                let ours = &self.field;
-                tracing::warn!(
-                    "FIRASim's field is {:.3} x {:.3} m, goals {:.3} x {:.3} m; we play on {:.3} x {:.3} m, goals {:.3} x {:.3} m (--preset)",
-                    f.length,
-                    f.width,
-                    f.goal_width,
-                    f.goal_depth,
-                    ours.length,
-                    ours.width,
-                    ours.goal_width,
-                    ours.goal_depth
-                );
-            }
-            let frame = env.and_then(|env| Ok((detections(&env, &self.field, self.robots)?, game(&env))));
-            match frame {
+            match env.and_then(|env| Ok((detections(&env, &self.field, self.robots)?, game(&env)))) {
                 Ok((frame, game)) => {
-                    self.stats.frames += 1;
+                    self.frames += 1;
                     self.last_game = game;
                     return Ok(Some(frame));
                 }
-                Err(e) => {
-                    if self.stats.refused == 0 {
-                        tracing::warn!("FIRASim vision: a datagram refused ({e}); more are told with -vv");
-                    } else {
-                        tracing::debug!("FIRASim vision: a datagram refused ({e})");
-                    }
-                    self.stats.refused += 1;
-                }
+                Err(e) => self.datagrams.refuse(&e),
             }
         }
     }
@@ -696,13 +618,5 @@ mod tests {
         assert!(!field_differs(&vss3, &FieldGeometry::VSS3));
         assert!(field_differs(&vss3, &FieldGeometry::VSS5));
         assert!(field_differs(&wire::Field { goal_depth: 0.15, ..vss3 }, &FieldGeometry::VSS3));
-    }
-
-    #[test]
-    fn a_port_in_use_is_named() {
-        let first = receiver("127.0.0.1:0".parse().expect("addr")).expect("bind");
-        let taken = first.local_addr().expect("its address");
-        let e = receiver(taken).expect_err("the port is taken");
-        assert!(e.to_string().contains(&taken.to_string()), "{e}");
     }
 }

@@ -21,6 +21,7 @@ pub mod serial;
 pub mod sink;
 pub mod source;
 pub mod ssl;
+pub mod udp;
 pub mod view;
 pub mod viewer;
 pub mod vssref;

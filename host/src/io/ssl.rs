@@ -16,7 +16,7 @@ use proto::{
     msg::{BallDetection, DetectionFrame, GameCommand, GameState, RobotDetection, TeamColor},
 };
 
-use super::{camera::SourceError, referee::GameSource, source::DetectionSource};
+use super::{camera::SourceError, referee::GameSource, source::DetectionSource, udp::Datagrams};
 
 /// Where SSL-vision publishes by default (the game controller's `VisionAddress`).
 pub const VISION_ADDR: &str = "224.5.23.2:10006";
@@ -443,14 +443,10 @@ impl CameraMerge {
 /// numbers, is dropped and counted. Each frame's capture time is on SSL-vision's clock.
 #[derive(Debug)]
 pub struct SslVision {
-    socket: UdpSocket,
+    datagrams: Datagrams,
     merge: CameraMerge,
-    buf: Vec<u8>,
-    /// Datagrams refused.
-    pub refused: u64,
     /// The field as SSL-vision last sent its geometry, m.
     pub geometry: Option<FieldGeometry>,
-    stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl SslVision {
@@ -459,87 +455,55 @@ impl SslVision {
     /// # Errors
     /// The address cannot be bound (named).
     pub fn open(addr: SocketAddr, field: FieldGeometry, robots: u8) -> Result<Self, SourceError> {
-        let failed = |e: std::io::Error| SourceError::Capture {
-            device: format!("SSL-vision {addr}").into(),
-            reason: e.to_string(),
-        };
-        let socket = super::firasim::receiver(addr).map_err(failed)?;
-        socket.set_read_timeout(Some(std::time::Duration::from_millis(50))).map_err(failed)?;
         Ok(Self {
-            socket,
+            datagrams: Datagrams::open(addr, "SSL-vision")?,
             merge: CameraMerge::new(field, robots),
-            buf: vec![0; 64 * 1024],
-            refused: 0,
             geometry: None,
-            stop: None,
         })
     }
 
     /// Ends the source once `stop` is set.
     pub fn with_stop(mut self, stop: std::sync::Arc<std::sync::atomic::AtomicBool>) -> Self {
-        self.stop = Some(stop);
+        self.datagrams = self.datagrams.with_stop(stop);
         self
     }
 
     /// The address it listens on.
     pub fn local_addr(&self) -> Option<SocketAddr> {
-        self.socket.local_addr().ok()
+        self.datagrams.local_addr()
     }
 
-    fn take(&mut self, n: usize) -> Result<Option<DetectionFrame>, Refused> {
-        use prost::Message;
-        let packet = wire::WrapperPacket::decode(&self.buf[..n])
-            .map_err(|e| Refused::NotMessage { what: "SSL_WrapperPacket", reason: e.to_string() })?;
-        if let Some(g) = packet.geometry {
-            let f = g.field;
-            self.geometry = Some(FieldGeometry {
-                length: f.field_length as f32 / 1000.0,
-                width: f.field_width as f32 / 1000.0,
-                goal_width: f.goal_width as f32 / 1000.0,
-                goal_depth: f.goal_depth as f32 / 1000.0,
-                wall_thickness: f.boundary_width as f32 / 1000.0,
-            });
-        }
-        match packet.detection {
-            Some(d) => self.merge.push(d),
-            None => Ok(None),
-        }
+    /// Datagrams refused so far.
+    pub fn refused(&self) -> u64 {
+        self.datagrams.refused
     }
 }
 
 impl DetectionSource for SslVision {
     fn next_detections(&mut self) -> Result<Option<DetectionFrame>, SourceError> {
+        use prost::Message;
         loop {
-            if self.stop.as_ref().is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
-                return Ok(None);
-            }
-            let n = match self.socket.recv(&mut self.buf) {
-                Ok(n) => n,
-                Err(e)
-                    if matches!(
-                        e.kind(),
-                        std::io::ErrorKind::WouldBlock
-                            | std::io::ErrorKind::TimedOut
-                            | std::io::ErrorKind::Interrupted
-                    ) =>
-                {
-                    continue;
+            let Some(bytes) = self.datagrams.wait()? else { return Ok(None) };
+            let packet = wire::WrapperPacket::decode(bytes)
+                .map_err(|e| Refused::NotMessage { what: "SSL_WrapperPacket", reason: e.to_string() });
+            let taken = packet.and_then(|packet| {
+                if let Some(g) = packet.geometry {
+                    let f = g.field;
+                    let m = |mm: i32| mm as f32 / 1000.0;
+                    self.geometry = Some(FieldGeometry {
+                        length: m(f.field_length),
+                        width: m(f.field_width),
+                        goal_width: m(f.goal_width),
+                        goal_depth: m(f.goal_depth),
+                        wall_thickness: m(f.boundary_width),
+                    });
                 }
-                Err(e) => {
-                    return Err(SourceError::Capture { device: "SSL-vision".into(), reason: e.to_string() });
-                }
-            };
-            match self.take(n) {
+                packet.detection.map_or(Ok(None), |d| self.merge.push(d))
+            });
+            match taken {
                 Ok(Some(frame)) => return Ok(Some(frame)),
                 Ok(None) => {}
-                Err(e) => {
-                    if self.refused == 0 {
-                        tracing::warn!("SSL-vision: a datagram refused ({e}); more are told with -vv");
-                    } else {
-                        tracing::debug!("SSL-vision: a datagram refused ({e})");
-                    }
-                    self.refused += 1;
-                }
+                Err(e) => self.datagrams.refuse(&e),
             }
         }
     }
@@ -612,7 +576,7 @@ impl SslReferee {
     /// # Errors
     /// The address cannot be bound (named).
     pub fn open(addr: SocketAddr, sides: GameState) -> Result<Self, std::io::Error> {
-        let socket = super::firasim::receiver(addr)?;
+        let socket = super::udp::receiver(addr)?;
         socket.set_nonblocking(true)?;
         let state = GameState { command: GameCommand::Halt as u8, ..sides };
         Ok(Self { socket, state, buf: vec![0; 64 * 1024], counts: (0, 0) })

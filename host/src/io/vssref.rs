@@ -15,7 +15,7 @@ use proto::{
     msg::{GameCommand, GameState, TeamColor},
 };
 
-use super::{firasim, referee::GameSource};
+use super::{referee::GameSource, udp};
 use crate::strategy::restart::{RestartConfig, placement};
 
 /// Where VSSReferee publishes its commands by default (`constants.json`; the game
@@ -365,11 +365,11 @@ impl VssReferee {
         field: FieldGeometry,
         robot: RobotModel,
     ) -> Result<Self, std::io::Error> {
-        let socket = firasim::receiver(commands)?;
+        let socket = udp::receiver(commands)?;
         socket.set_nonblocking(true)?;
         Ok(Self {
             socket,
-            placements: firasim::sender(placements)?,
+            placements: udp::sender(placements)?,
             placement_addr: placements,
             team,
             robots,

@@ -29,7 +29,7 @@ use crate::{
     io::{
         firasim::{self, Environment, Packet, wire},
         radio::CommandPacker,
-        ssl,
+        ssl, udp,
     },
     runtime,
 };
@@ -177,9 +177,9 @@ impl SimServer {
                 Inside::Brain { brain: Box::new(Brain::new(c)), packer: CommandPacker::new(team as u8) }
             }
         });
-        let commands = firasim::receiver(config.command)?;
+        let commands = udp::receiver(config.command)?;
         commands.set_nonblocking(true)?;
-        let vision = firasim::sender(config.vision)?;
+        let vision = udp::sender(config.vision)?;
         Ok(Self {
             referee: Referee::new(rules),
             sim,

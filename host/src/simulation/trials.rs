@@ -621,7 +621,10 @@ impl FiraLink {
         field: FieldGeometry,
         robots: u8,
     ) -> Result<Self, String> {
-        use crate::io::firasim::{FiraCommands, FiraVision, WHEEL_RADIUS_M, sender};
+        use crate::io::{
+            firasim::{FiraCommands, FiraVision, WHEEL_RADIUS_M},
+            udp::sender,
+        };
         Ok(Self {
             vision: FiraVision::open(vision, field, robots).map_err(|e| e.to_string())?,
             commands: FiraCommands::open(command, team, WHEEL_RADIUS_M).map_err(|e| e.to_string())?,
