@@ -82,7 +82,7 @@ enum Command {
         #[arg(long)]
         firasim: bool,
         #[command(flatten)]
-        fira: FitFiraArgs,
+        fira: FiraLinkArgs,
     },
     /// Play many seeded matches between two teams in parallel and print the table; or merge the
     /// JSON outputs of shards (`tournament merge A.json B.json ...`).
@@ -225,12 +225,13 @@ struct MatchArgs {
     viewer: ViewerArgs,
 }
 
-/// `firasim`'s options.
+/// A link to FIRASim (or our `sim-server`): `firasim`'s and `fit-time --firasim`'s.
 #[derive(Debug, Clone, clap::Args)]
-struct FirasimArgs {
-    /// Our colour (FIRASim's yellow defends +x, blue −x).
+struct FiraLinkArgs {
+    /// Our colour (FIRASim's yellow defends +x, blue −x); `firasim` and `fit-time --firasim`
+    /// need it.
     #[arg(long, value_enum)]
-    color: Color,
+    color: Option<Color>,
     /// Where FIRASim publishes its `Environment` (a multicast group is joined).
     #[arg(long, default_value = host::io::firasim::VISION_ADDR)]
     vision: std::net::SocketAddr,
@@ -240,6 +241,27 @@ struct FirasimArgs {
     /// The field: vss3 or vss5 (its robots a team: 3 or 5).
     #[arg(long, default_value = "vss3")]
     preset: String,
+    /// The brain's configuration (TOML; `[robot]` defaults to FIRASim's VSS robot).
+    #[arg(long)]
+    config: Option<PathBuf>,
+}
+
+impl FiraLinkArgs {
+    /// Our team, which must be said.
+    fn team(&self) -> Result<proto::msg::TeamColor> {
+        match self.color {
+            Some(Color::Yellow) => Ok(proto::msg::TeamColor::Yellow),
+            Some(Color::Blue) => Ok(proto::msg::TeamColor::Blue),
+            None => anyhow::bail!("no team colour: give --color yellow or --color blue"),
+        }
+    }
+}
+
+/// `firasim`'s options.
+#[derive(Debug, Clone, clap::Args)]
+struct FirasimArgs {
+    #[command(flatten)]
+    link: FiraLinkArgs,
     /// Take the game state from VSSReferee, listening for its commands here (`--referee`
     /// alone: its default group); without it play runs throughout.
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = host::io::vssref::COMMAND_ADDR)]
@@ -247,32 +269,9 @@ struct FirasimArgs {
     /// Where our placements for VSSReferee's restarts go.
     #[arg(long, default_value = host::io::vssref::PLACEMENT_ADDR)]
     placement: std::net::SocketAddr,
-    /// The brain's configuration (TOML; `[robot]` defaults to FIRASim's VSS robot).
-    #[arg(long)]
-    config: Option<PathBuf>,
     /// The match log to write (never over an existing file); default `logs/firasim-<ms>.mcap`.
     #[arg(long)]
     log: Option<PathBuf>,
-}
-
-/// `fit-time --firasim`'s link.
-#[derive(Debug, Clone, clap::Args)]
-struct FitFiraArgs {
-    /// Our colour in FIRASim.
-    #[arg(long, value_enum, default_value = "yellow")]
-    color: Color,
-    /// Where FIRASim publishes its `Environment`.
-    #[arg(long, default_value = host::io::firasim::VISION_ADDR)]
-    vision: std::net::SocketAddr,
-    /// FIRASim's command port.
-    #[arg(long, default_value = host::io::firasim::COMMAND_ADDR)]
-    command: std::net::SocketAddr,
-    /// The field: vss3 or vss5.
-    #[arg(long, default_value = "vss3")]
-    preset: String,
-    /// The brain's configuration (its `[robot]` and `[motion]`; default FIRASim's VSS robot).
-    #[arg(long)]
-    config: Option<PathBuf>,
 }
 
 /// `sim-server`'s options.
@@ -836,25 +835,25 @@ fn vss_preset(name: &str) -> Result<(proto::geom::FieldGeometry, u8)> {
 
 fn firasim_client(a: &FirasimArgs) -> Result<()> {
     use host::io::firasim::{FiraCommands, FiraVision, WHEEL_RADIUS_M};
-    use proto::msg::TeamColor;
-    let (field, robots) = vss_preset(&a.preset)?;
-    let file = match &a.config {
+    let link = &a.link;
+    let (field, robots) = vss_preset(&link.preset)?;
+    let file = match &link.config {
         Some(p) => host::config::HostConfig::load(p).map_err(anyhow::Error::msg)?,
         None => host::config::HostConfig::default(),
     };
-    let team = if a.color == Color::Yellow { TeamColor::Yellow } else { TeamColor::Blue };
+    let team = link.team()?;
     let mut brain_config = file.brain;
     brain_config.team = team;
     brain_config.field = field;
-    if a.config.is_none() {
+    if link.config.is_none() {
         brain_config.robot = proto::geom::RobotModel::VSS;
     }
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let flag = stop.clone();
     ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
         .context("cannot watch for Ctrl-C")?;
-    let mut source = FiraVision::open(a.vision, field, robots)?.with_stop(stop.clone());
-    let mut sink = FiraCommands::open(a.command, team, WHEEL_RADIUS_M)?;
+    let mut source = FiraVision::open(link.vision, field, robots)?.with_stop(stop.clone());
+    let mut sink = FiraCommands::open(link.command, team, WHEEL_RADIUS_M)?;
     let path = match &a.log {
         Some(p) => p.clone(),
         None => new_log_path(&file.field_match.log_dir, "firasim")?,
@@ -862,9 +861,9 @@ fn firasim_client(a: &FirasimArgs) -> Result<()> {
     let log = host::io::log::MatchLog::create(&path, &brain_config)?;
     tracing::info!(
         "firasim: {team:?} on {}, Environment from {}, commands to {}",
-        a.preset,
-        a.vision,
-        a.command
+        link.preset,
+        link.vision,
+        link.command
     );
     // Without VSSReferee play runs throughout, yellow attacking −x (FIRASim's frame).
     let mut game: Box<dyn host::io::referee::GameSource> = match a.referee {
@@ -1337,7 +1336,7 @@ mod play {
     }
 
     /// `fit-time --firasim`: goto runs over FIRASim's protocol, T̂ fitted to them.
-    pub fn fit_time_firasim(trials: u64, seed: u64, a: &super::FitFiraArgs) -> Result<()> {
+    pub fn fit_time_firasim(trials: u64, seed: u64, a: &super::FiraLinkArgs) -> Result<()> {
         use host::simulation::trials::{FIT_SEEDS, FiraLink, firasim_goto};
         const MOST_TRIALS: u64 = 10_000;
         ensure!((8..=MOST_TRIALS).contains(&trials), "--trials {trials}: expected 8 to {MOST_TRIALS}");
@@ -1347,11 +1346,7 @@ mod play {
             None => BrainConfig { robot: host::geom::RobotModel::VSS, ..BrainConfig::default() },
         };
         brain.field = field;
-        let team = if a.color == super::Color::Yellow {
-            proto::msg::TeamColor::Yellow
-        } else {
-            proto::msg::TeamColor::Blue
-        };
+        let team = a.team()?;
         let mut link =
             FiraLink::open(a.vision, a.command, team, field, robots).map_err(anyhow::Error::msg)?;
         let first = FIT_SEEDS.saturating_add(seed);
@@ -1549,7 +1544,7 @@ mod play {
     pub fn fit_time(_: u64, _: u64) -> Result<()> {
         bail!(NO_SIM)
     }
-    pub fn fit_time_firasim(_: u64, _: u64, _: &super::FitFiraArgs) -> Result<()> {
+    pub fn fit_time_firasim(_: u64, _: u64, _: &super::FiraLinkArgs) -> Result<()> {
         bail!(NO_SIM)
     }
     pub fn tournament(_: &super::TournamentArgs) -> Result<()> {
