@@ -379,7 +379,18 @@ fn fit_time_fits_t_hat_on_goto_runs_over_firasims_protocol() {
         .expect("run the server");
     std::thread::sleep(Duration::from_millis(300));
     let fit = Command::new(env!("CARGO_BIN_EXE_cmunited"))
-        .args(["fit-time", "--firasim", "--color", "yellow", "--trials", "24", "--vision", &v, "--command", &c])
+        .args([
+            "fit-time",
+            "--firasim",
+            "--color",
+            "yellow",
+            "--trials",
+            "24",
+            "--vision",
+            &v,
+            "--command",
+            &c,
+        ])
         .output()
         .expect("run fit-time");
     kill_int(&server);

@@ -353,9 +353,14 @@ pub struct GameState {
     /// SSL game controller's designated position), 0 when not.
     #[cfg_attr(feature = "serde", serde(default))]
     pub designated: u8,
+    /// The stage of the match as the referee says it (the SSL game controller's
+    /// `Referee.Stage`: 0 first half's pre-game, 1 first half, 2 half time, ... 13 post game),
+    /// [`GameState::NO_STAGE`] when it says none.
+    #[cfg_attr(feature = "serde", serde(default = "no_stage"))]
+    pub stage: u8,
     /// Zero; keeps the layout free of padding.
     #[cfg_attr(feature = "serde", serde(skip))]
-    pub reserved: [u8; 2],
+    pub reserved: [u8; 1],
     /// Where the ball is to be placed, mm (field frame), when `designated` is 1.
     #[cfg_attr(feature = "serde", serde(default))]
     pub designated_x_mm: i32,
@@ -369,6 +374,11 @@ fn no_goalkeeper() -> u8 {
     GameState::NO_GOALKEEPER
 }
 
+#[cfg(feature = "serde")]
+fn no_stage() -> u8 {
+    GameState::NO_STAGE
+}
+
 impl GameState {
     /// Normal play, yellow attacking +x, no goals.
     pub const RUNNING: Self = Self {
@@ -380,13 +390,17 @@ impl GameState {
         goalkeeper_yellow: Self::NO_GOALKEEPER,
         goalkeeper_blue: Self::NO_GOALKEEPER,
         designated: 0,
-        reserved: [0; 2],
+        stage: Self::NO_STAGE,
+        reserved: [0; 1],
         designated_x_mm: 0,
         designated_y_mm: 0,
     };
 
     /// A goalkeeper the referee has not named.
     pub const NO_GOALKEEPER: u8 = u8::MAX;
+
+    /// No stage said.
+    pub const NO_STAGE: u8 = u8::MAX;
 
     /// `command`, with yellow attacking the goal on the side `yellow_attacks` (+1: +x).
     pub fn new(command: GameCommand, yellow_attacks: f32) -> Self {
@@ -408,7 +422,7 @@ impl GameState {
     /// A number that is no command, a restart team that is none of 0, 1, 2, or reserved bytes
     /// that are not zero.
     pub fn command(&self) -> Result<GameCommand, MsgError> {
-        if self.reserved != [0; 2] || self.designated > 1 {
+        if self.reserved != [0; 1] || self.designated > 1 {
             return Err(MsgError::Reserved { index: 255 });
         }
         if self.for_team > 2 {

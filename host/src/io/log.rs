@@ -333,6 +333,7 @@ impl MatchLog {
                     ("designated", integer),
                     ("designated_x_mm", integer),
                     ("designated_y_mm", integer),
+                    ("stage", integer),
                 ],
             )?,
             channel(

@@ -553,6 +553,7 @@ pub fn game_state(r: &wire::Referee, before: GameState) -> Result<GameState, Ref
         designated,
         designated_x_mm: x_mm,
         designated_y_mm: y_mm,
+        stage: u8::try_from(r.stage).ok().filter(|s| *s <= 13).unwrap_or(GameState::NO_STAGE),
         ..before
     };
     Ok(team.map_or(state, |t| state.for_team(t)))
@@ -741,7 +742,7 @@ mod tests {
         assert_eq!((k.command(), k.restart_team()), (Ok(GameCommand::Kickoff), Some(TeamColor::Blue)));
         assert_eq!((k.goals_yellow, k.goals_blue, k.yellow_attacks), (2, 1, 1));
         assert_eq!((k.goalkeeper(TeamColor::Yellow), k.goalkeeper(TeamColor::Blue)), (Some(4), Some(3)));
-        assert_eq!(k.designated_position(), None);
+        assert_eq!((k.designated_position(), k.stage), (None, 1), "the first half");
         let placing = wire::Referee {
             designated_position: Some(wire::Point { x: 1500.0, y: -250.0 }),
             ..msg(C::BallPlacementBlue, None)
