@@ -71,10 +71,17 @@ fn our_firasim_client_scores_in_our_sim_server_against_idle_in_30_s() {
     assert!(s_out.contains("frames 1799,") && s_out.contains("refused 0;"), "{s_out}");
     assert!(goals >= 1, "our team scores against idle through FIRASim's protocol: {s_out}");
     assert!(s_out.contains(": 0 blue"), "and concedes none: {s_out}");
-    // The client took every frame and its log replays exactly.
-    assert!(c_out.contains("ticks 1799, Environments 1799 (refused 0)"), "{c_out}");
+    // The client took every frame it read (Ctrl-C may come before the last one or two) and
+    // its log replays exactly.
+    let ticks: usize = c_out
+        .split("ticks ")
+        .nth(1)
+        .and_then(|r| r.split(',').next())
+        .and_then(|n| n.parse().ok())
+        .expect("the ticks printed");
+    assert!(ticks >= 1795 && c_out.contains(&format!("Environments {ticks} (refused 0)")), "{c_out}");
     let logged = host::io::log::LoggedMatch::read(&log).expect("the client's log");
-    assert_eq!(logged.ticks.len(), 1799);
+    assert_eq!(logged.ticks.len(), ticks);
     assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -437,4 +444,53 @@ fn two_clients_on_one_machine_both_hear_firasims_multicast() {
         assert_eq!(f.robots().len(), 6);
     }
     server.frame().expect("a frame");
+}
+
+#[test]
+fn ssl_vision_over_udp_merges_two_cameras_and_counts_what_it_refuses() {
+    use host::io::{
+        source::DetectionSource,
+        ssl::{SslVision, wire},
+    };
+    let mut vision =
+        SslVision::open("127.0.0.1:0".parse().expect("addr"), FieldGeometry::ROBOCUP99, 16).expect("vision");
+    let to = vision.local_addr().expect("its port");
+    let sslvision = UdpSocket::bind("127.0.0.1:0").expect("bind");
+    let camera = |id: u32, t: f64, robot: u32, x_mm: f32| wire::WrapperPacket {
+        detection: Some(wire::DetectionFrame {
+            frame_number: 1,
+            t_capture: t,
+            t_sent: t,
+            camera_id: id,
+            balls: vec![],
+            robots_yellow: vec![wire::DetectionRobot {
+                confidence: 0.9,
+                robot_id: Some(robot),
+                x: x_mm,
+                y: 0.0,
+                orientation: Some(0.0),
+                pixel_x: 0.0,
+                pixel_y: 0.0,
+            }],
+            robots_blue: vec![],
+        }),
+        geometry: None,
+    };
+    let send = |bytes: &[u8]| {
+        sslvision.send_to(bytes, to).expect("send");
+    };
+    send(&camera(0, 5.0, 0, -900.0).encode_to_vec());
+    send(&camera(1, 5.004, 1, 900.0).encode_to_vec());
+    // Not protobuf, and protobuf of another message (a FIRASim Environment): refused, counted.
+    send(b"\xff\xfe not protobuf");
+    let (_server, eyes) = server_and_eyes();
+    send(&next_environment(&eyes).encode_to_vec());
+    send(&camera(0, 5.016, 0, -900.0).encode_to_vec());
+    let first = vision.next_detections().expect("vision").expect("a frame");
+    assert_eq!(first.robots().len(), 1, "camera 0 alone at first");
+    let both = vision.next_detections().expect("vision").expect("a frame");
+    let ids: Vec<_> = both.robots().iter().map(|r| r.id()).collect();
+    assert_eq!(ids, vec![Some(0), Some(1)], "the round of both cameras: {both:?}");
+    assert!((both.robots()[1].x_m - 0.9).abs() < 1e-6, "mm into m");
+    assert_eq!(vision.refused(), 2);
 }

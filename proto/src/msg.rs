@@ -702,6 +702,8 @@ mod tests {
         assert_eq!(size_of::<DetectionFrame>(), 8 + 4 + 2 + 6 + 12 + 20 * MAX_ROBOT_DETECTIONS);
         assert_eq!(size_of::<WheelCommand>(), 16);
         assert_eq!(size_of::<CommandSet>(), 16 + 16 * MAX_COMMANDS);
-        assert_eq!(size_of::<GameState>(), 8);
+        // Goals 2 + 2, eight bytes of commands, ids, flags and reserve, the designated spot 4 + 4.
+        assert_eq!(size_of::<GameState>(), 2 + 2 + 8 + 4 + 4);
+        assert_eq!(size_of::<TelemetryReport>(), crate::uplink::LEN);
     }
 }

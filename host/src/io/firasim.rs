@@ -539,6 +539,35 @@ mod tests {
     }
 
     #[test]
+    fn a_replacement_encodes_to_the_bytes_of_its_field_numbers_and_back() {
+        // Replacement{ball = 1: {x = 1: 0.5, y = 2: -0.25}, robots = 2: [{position = 1:
+        // {robot_id = 1: 2, x = 2: 0.1, y = 3: 0.2, orientation = 4: 90}, yellowteam = 5,
+        // turnon = 6}]}; proto3 leaves zeros out.
+        let double = |tag: u8, v: f64| -> Vec<u8> { [vec![tag], v.to_le_bytes().to_vec()].concat() };
+        let ball = [double(0x09, 0.5), double(0x11, -0.25)].concat();
+        let robot = [vec![0x08, 2], double(0x11, 0.1), double(0x19, 0.2), double(0x21, 90.0)].concat();
+        let replacement = [vec![0x0A, robot.len() as u8], robot, vec![0x28, 1, 0x30, 1]].concat();
+        let golden =
+            [vec![0x0A, ball.len() as u8], ball, vec![0x12, replacement.len() as u8], replacement].concat();
+        let r = wire::Replacement {
+            ball: Some(wire::BallReplacement { x: 0.5, y: -0.25, vx: 0.0, vy: 0.0 }),
+            robots: vec![RobotReplacement {
+                position: Some(wire::Robot {
+                    robot_id: 2,
+                    x: 0.1,
+                    y: 0.2,
+                    orientation: 90.0,
+                    ..Default::default()
+                }),
+                yellowteam: true,
+                turnon: true,
+            }],
+        };
+        assert_eq!(r.encode_to_vec(), golden);
+        assert_eq!(wire::Replacement::decode(&golden[..]).expect("decode"), r);
+    }
+
+    #[test]
     fn an_environment_built_by_hand_decodes_field_by_field_and_unknown_fields_are_skipped() {
         // Environment{step = 1: 1500, frame = 2: {ball = 1: {x = 1: 0.25, y = 2: -0.1},
         // robots_yellow = 2: [{robot_id = 1: 2, x = 2: 0.5, orientation = 4: 1.0}]},

@@ -272,6 +272,9 @@ pub enum Refused {
     /// A command number the protocol does not have.
     #[error("a referee command numbered {0}, which the game controller does not have")]
     Command(i32),
+    /// A camera id beyond [`MAX_CAMERAS`].
+    #[error("camera {0}: a merge takes cameras 0 to {most}", most = MAX_CAMERAS - 1)]
+    Camera(u32),
 }
 
 /// How far outside the field's lines a detection may be before it is refused, m.
@@ -280,8 +283,12 @@ pub const OUTSIDE_MARGIN_M: f32 = 0.5;
 /// Two detections of one robot (or of the ball) from two cameras closer than this are one, m.
 pub const SAME_OBJECT_M: f32 = 0.1;
 
-/// A camera not heard from for this long is left out of the merge, s.
+/// A camera whose latest frame's capture is this far from the newest (either way) is left out
+/// of the merge, s: not heard from lately, or on a clock of its own.
 pub const CAMERA_STALE_S: f64 = 0.5;
+
+/// Camera ids a merge takes (SSL-vision numbers its cameras from 0; a division A field has 8).
+pub const MAX_CAMERAS: u32 = 16;
 
 /// The cameras' detections merged into our frames: one frame each time every live camera has
 /// sent one (a camera silent for [`CAMERA_STALE_S`] is not waited for), at the newest capture
@@ -296,12 +303,15 @@ pub struct CameraMerge {
     /// Cameras heard since the last merged frame.
     pending: Vec<u32>,
     count: u32,
+    /// Robots left out of merged frames for want of room (a frame holds
+    /// [`proto::msg::MAX_ROBOT_DETECTIONS`]).
+    pub robots_dropped: u64,
 }
 
 impl CameraMerge {
     /// Merging for `field`, teams of `robots`.
     pub fn new(field: FieldGeometry, robots: u8) -> Self {
-        Self { field, robots, latest: Vec::new(), pending: Vec::new(), count: 0 }
+        Self { field, robots, latest: Vec::new(), pending: Vec::new(), count: 0, robots_dropped: 0 }
     }
 
     /// Takes one camera's frame; the merged frame when it completes a round of the live
@@ -321,8 +331,12 @@ impl CameraMerge {
         if !self.pending.contains(&cam) {
             self.pending.push(cam);
         }
-        let live: Vec<u32> =
-            self.latest.iter().filter(|(_, f)| t - f.t_capture < CAMERA_STALE_S).map(|(c, _)| *c).collect();
+        let live: Vec<u32> = self
+            .latest
+            .iter()
+            .filter(|(_, f)| (t - f.t_capture).abs() < CAMERA_STALE_S)
+            .map(|(c, _)| *c)
+            .collect();
         if !live.iter().all(|c| self.pending.contains(c)) {
             return Ok(None);
         }
@@ -333,6 +347,9 @@ impl CameraMerge {
     fn check(&self, f: &wire::DetectionFrame) -> Result<(), Refused> {
         if !f.t_capture.is_finite() {
             return Err(Refused::NotFinite("capture time"));
+        }
+        if f.camera_id >= MAX_CAMERAS {
+            return Err(Refused::Camera(f.camera_id));
         }
         let (hx, hy) = (
             self.field.half_length() + self.field.goal_depth + OUTSIDE_MARGIN_M,
@@ -428,10 +445,16 @@ impl CameraMerge {
                 let heading = best.and_then(|b| b.orientation).map(proto::geom::wrap_angle);
                 let id = all[i].robot_id.and_then(|id| u8::try_from(id).ok());
                 let conf = best.map_or(0.0, |b| b.confidence).clamp(0.0, 1.0);
-                let _ = out.push_robot(RobotDetection {
+                let pushed = out.push_robot(RobotDetection {
                     confidence: conf,
                     ..RobotDetection::new(team, x, y, id, heading)
                 });
+                if !pushed {
+                    if self.robots_dropped == 0 {
+                        tracing::warn!("SSL-vision: more robots than a frame holds; the rest are left out");
+                    }
+                    self.robots_dropped += 1;
+                }
             }
         }
         out
@@ -524,6 +547,8 @@ pub fn game_state(r: &wire::Referee, before: GameState) -> Result<GameState, Ref
         // Our strategy does not place the ball: keep off it while the other team (or we, unable)
         // place it.
         C::BallPlacementYellow | C::BallPlacementBlue => (GameCommand::Stop, None),
+        // NORMAL_START lets the prepared restart be taken: played as running (the brain does
+        // not yet keep the other team's robots off the ball until it is in play).
         C::NormalStart | C::ForceStart => (GameCommand::Running, None),
         C::PrepareKickoffYellow => (GameCommand::Kickoff, Some(TeamColor::Yellow)),
         C::PrepareKickoffBlue => (GameCommand::Kickoff, Some(TeamColor::Blue)),
@@ -679,6 +704,71 @@ mod tests {
     }
 
     #[test]
+    fn a_wrapper_packet_and_a_referee_message_decode_from_the_bytes_of_their_field_numbers() {
+        let float = |tag: u8, v: f32| -> Vec<u8> { [vec![tag], v.to_le_bytes().to_vec()].concat() };
+        let double = |tag: u8, v: f64| -> Vec<u8> { [vec![tag], v.to_le_bytes().to_vec()].concat() };
+        // SSL_DetectionBall{confidence = 1, (area = 2, unknown to us), x = 3, y = 4,
+        // pixel_x = 6, pixel_y = 7}: proto2's required fields are all there.
+        let ball = |area: bool| {
+            let mut b = float(0x0D, 0.9);
+            if area {
+                b.extend([0x10, 5]);
+            }
+            [b, float(0x1D, 100.0), float(0x25, -50.0), float(0x35, 0.0), float(0x3D, 0.0)].concat()
+        };
+        // SSL_DetectionFrame{frame_number = 1, t_capture = 2, t_sent = 3, camera_id = 4,
+        // balls = 5}, inside SSL_WrapperPacket{detection = 1}.
+        let frame = |area: bool| {
+            let b = ball(area);
+            [vec![0x08, 7], double(0x11, 1.5), double(0x19, 1.5), vec![0x20, 1, 0x2A, b.len() as u8], b]
+                .concat()
+        };
+        let packet = |area: bool| {
+            let f = frame(area);
+            [vec![0x0A, f.len() as u8], f].concat()
+        };
+        let want = wire::WrapperPacket {
+            detection: Some(wire::DetectionFrame {
+                frame_number: 7,
+                t_capture: 1.5,
+                t_sent: 1.5,
+                camera_id: 1,
+                balls: vec![wire::DetectionBall {
+                    confidence: 0.9,
+                    x: 100.0,
+                    y: -50.0,
+                    pixel_x: 0.0,
+                    pixel_y: 0.0,
+                }],
+                robots_yellow: vec![],
+                robots_blue: vec![],
+            }),
+            geometry: None,
+        };
+        assert_eq!(wire::WrapperPacket::decode(&packet(true)[..]).expect("decode"), want, "area skipped");
+        assert_eq!(want.encode_to_vec(), packet(false));
+        // Referee{packet_timestamp = 1, stage = 2, command = 4, command_counter = 5,
+        // command_timestamp = 6, yellow = 7 {name = 1, score = 2, goalkeeper = 8}, blue = 8,
+        // (game_events = 16, unknown to us), blue_team_on_positive_half = 10}.
+        let yellow = [0x0A, 1, b'Y', 0x10, 1, 0x40, 0];
+        let blue = [0x0A, 1, b'B', 0x10, 0, 0x40, 2];
+        let mut golden = vec![0x08, 1, 0x10, 1, 0x20, 2, 0x28, 3, 0x30, 4, 0x3A, 7];
+        golden.extend(yellow);
+        golden.extend([0x42, 7]);
+        golden.extend(blue);
+        golden.extend([0x82, 0x01, 2, 0xAA, 0xBB]);
+        golden.extend([0x50, 1]);
+        let r = wire::Referee::decode(&golden[..]).expect("decode");
+        assert_eq!(
+            (r.packet_timestamp, r.stage, r.command, r.command_counter, r.command_timestamp),
+            (1, 1, 2, 3, 4)
+        );
+        assert_eq!((r.yellow.name.as_str(), r.yellow.score, r.yellow.goalkeeper), ("Y", 1, 0));
+        assert_eq!((r.blue.name.as_str(), r.blue.score, r.blue.goalkeeper), ("B", 0, 2));
+        assert_eq!((r.designated_position, r.blue_team_on_positive_half), (None, Some(true)));
+    }
+
+    #[test]
     fn two_cameras_merge_into_one_frame_with_a_robot_in_their_overlap_seen_once() {
         let mut m = CameraMerge::new(FieldGeometry::ROBOCUP99, 5);
         let ball = wire::DetectionBall { confidence: 0.9, x: 100.0, y: 0.0, pixel_x: 0.0, pixel_y: 0.0 };
@@ -702,6 +792,9 @@ mod tests {
         // Each round needs both: camera 1 alone makes no frame, camera 0 completes it.
         assert!(m.push(camera(1, 10.020, vec![], vec![])).expect("good").is_none());
         assert!(m.push(camera(0, 10.032, vec![], vec![])).expect("good").is_some());
+        // A camera on a clock of its own (far ahead) is not waited for either.
+        assert!(m.push(camera(1, 1.0e9, vec![], vec![])).expect("good").is_some());
+        assert!(m.push(camera(0, 10.048, vec![], vec![])).expect("good").is_some(), "not stalled by it");
         // A camera silent for half a second is not waited for.
         assert!(m.push(camera(0, 10.6, vec![], vec![])).expect("good").is_some());
     }
@@ -720,6 +813,7 @@ mod tests {
             Err(Refused::Robots { .. })
         ));
         assert!(wire::WrapperPacket::decode(&b"\x0a\x05\x01"[..]).is_err(), "truncated");
+        assert_eq!(m.push(camera(99, 1.0, vec![], vec![])), Err(Refused::Camera(99)));
     }
 
     #[test]

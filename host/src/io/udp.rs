@@ -6,9 +6,12 @@ use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 
 use super::camera::SourceError;
 
-/// A UDP socket bound to `addr` to receive on: a multicast group is joined on every interface
-/// (the port shared, so a client of each colour can run on one machine), a unicast address is
-/// bound as it is.
+/// A UDP socket bound to `addr` to receive on: a multicast group is joined on the interface
+/// the system picks for it (its route for the group; on a machine with a field network and
+/// another, route the group to the field's), bound to the group's port on every address and
+/// shared, so that a client of each colour can run on one machine; a unicast address is bound
+/// as it is. (Bound so, a socket hears any datagram to that port: a datagram of another
+/// protocol on the same port is refused by its decoder and counted.)
 ///
 /// # Errors
 /// The address cannot be bound (in use, not this machine's), named.

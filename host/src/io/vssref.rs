@@ -462,6 +462,24 @@ mod tests {
     }
 
     #[test]
+    fn a_placement_encodes_to_the_bytes_of_its_field_numbers() {
+        // VSSRef_Placement{world = 1: Frame{teamColor = 1: YELLOW (1), robots = 2: [Robot{x = 2:
+        // 0.675, orientation = 4: 180}]}} (robot_id 0 and y 0 left out, as proto3 does).
+        let double = |tag: u8, v: f64| -> Vec<u8> { [vec![tag], v.to_le_bytes().to_vec()].concat() };
+        let robot = [double(0x11, 0.675), double(0x21, 180.0)].concat();
+        let frame = [vec![0x08, 1, 0x12, robot.len() as u8], robot].concat();
+        let golden = [vec![0x0A, frame.len() as u8], frame].concat();
+        let p = wire::Placement {
+            world: Some(wire::Frame {
+                team_color: wire::Color::Yellow as i32,
+                robots: vec![wire::Robot { robot_id: 0, x: 0.675, y: 0.0, orientation: 180.0 }],
+            }),
+        };
+        assert_eq!(p.encode_to_vec(), golden);
+        assert_eq!(wire::Placement::decode(&golden[..]).expect("decode"), p);
+    }
+
+    #[test]
     fn each_foul_becomes_our_game_state_with_its_team_and_the_score_kept() {
         let before = GameState { goals_yellow: 2, goals_blue: 1, ..GameState::RUNNING };
         let call = |foul: wire::Foul, color: wire::Color| {

@@ -351,7 +351,9 @@ impl SimServer {
     }
 
     /// Places the ball and robots as a `Replacement` says (robot orientations in degrees, as
-    /// FIRASim reads them); a place off the field is refused.
+    /// FIRASim reads them). Every place is checked first: one off the field, or a robot that is
+    /// not there, refuses the whole replacement and nothing moves. (`turnon` is not played: a
+    /// robot cannot be taken off our field.)
     fn replace(&mut self, replace: &wire::Replacement) -> Result<(), String> {
         let f = self.config.field;
         let on_field = |x: f64, y: f64| {
@@ -360,12 +362,12 @@ impl SimServer {
                 && x.abs() <= f64::from(f.half_length())
                 && y.abs() <= f64::from(f.half_width())
         };
-        if let Some(b) = &replace.ball {
-            if !(on_field(b.x, b.y) && b.vx.is_finite() && b.vy.is_finite()) {
-                return Err(format!("a ball replaced at ({}, {}), off the field", b.x, b.y));
-            }
-            self.sim.place_ball(b.x as f32, b.y as f32, b.vx as f32, b.vy as f32);
+        if let Some(b) = &replace.ball
+            && !(on_field(b.x, b.y) && b.vx.is_finite() && b.vy.is_finite())
+        {
+            return Err(format!("a ball replaced at ({}, {}), off the field", b.x, b.y));
         }
+        let mut robots = Vec::new();
         for r in &replace.robots {
             let Some(p) = &r.position else { continue };
             let team = if r.yellowteam { TeamColor::Yellow } else { TeamColor::Blue };
@@ -375,11 +377,15 @@ impl SimServer {
                     p.robot_id, p.x, p.y
                 ));
             }
-            let id = u8::try_from(p.robot_id).unwrap_or(u8::MAX);
-            let heading = p.orientation.to_radians() as f32;
-            if !self.sim.place_robot(team, id, p.x as f32, p.y as f32, heading) {
-                return Err(format!("{team:?} robot {}: not on the field", p.robot_id));
-            }
+            let id = u8::try_from(p.robot_id).ok().filter(|id| self.sim.robot(team, *id).is_some());
+            let id = id.ok_or_else(|| format!("{team:?} robot {}: not on the field", p.robot_id))?;
+            robots.push((team, id, p.x as f32, p.y as f32, p.orientation.to_radians() as f32));
+        }
+        if let Some(b) = &replace.ball {
+            self.sim.place_ball(b.x as f32, b.y as f32, b.vx as f32, b.vy as f32);
+        }
+        for (team, id, x, y, heading) in robots {
+            self.sim.place_robot(team, id, x, y, heading);
         }
         Ok(())
     }
