@@ -199,13 +199,7 @@ fn brain_and_radio_run_as_two_processes_and_a_restarted_brain_is_picked_up_again
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let notices = String::from_utf8_lossy(&out.stderr);
     assert!(notices.contains("removed what 1 dead node(s) left behind"), "{notices}");
-    let log_bytes = std::fs::read(&second_log).expect("the log");
-    let telemetry: Vec<serde_json::Value> = mcap::MessageStream::new(&log_bytes)
-        .expect("mcap")
-        .map(|m| m.expect("a message"))
-        .filter(|m| m.channel.topic == "/telemetry")
-        .map(|m| serde_json::from_slice(&m.data).expect("json"))
-        .collect();
+    let telemetry = common::logged(&second_log, "/telemetry");
     assert_eq!(telemetry.len(), 1, "the report logged once: {telemetry:?}");
     assert_eq!(
         (

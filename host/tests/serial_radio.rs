@@ -370,13 +370,7 @@ fn match_plays_recorded_frames_through_vision_and_brain_onto_the_radio() {
     assert!(stdout.contains(&format!("log: {}", log.display())), "{stdout}");
     let logged = LoggedMatch::read(&log).expect("the match's log");
     assert_eq!((logged.ticks.len(), logged.cut_short.as_deref()), (20, None));
-    let bytes_of_log = std::fs::read(&log).expect("the log");
-    let telemetry: Vec<serde_json::Value> = mcap::MessageStream::new(&bytes_of_log)
-        .expect("mcap")
-        .map(|m| m.expect("a message"))
-        .filter(|m| m.channel.topic == "/telemetry")
-        .map(|m| serde_json::from_slice(&m.data).expect("json"))
-        .collect();
+    let telemetry = common::logged(&log, "/telemetry");
     assert_eq!(telemetry.len(), 1, "{telemetry:?}");
     assert_eq!(
         (telemetry[0]["robot_id"].as_u64(), telemetry[0]["battery_mv"].as_u64()),
@@ -696,13 +690,8 @@ fn an_operators_calls_halt_and_start_the_match_at_the_next_tick_and_a_bad_call_i
     assert!(logged.ticks[4..8].iter().any(moving), "running");
     assert_eq!(host::replay::replay(&logged, |_| {}).first_difference, None);
     // Each call an event of the log (`foxglove.Log`).
-    let bytes = std::fs::read(&log).expect("the log");
-    let events: Vec<String> = mcap::MessageStream::new(&bytes)
-        .expect("mcap")
-        .map(|m| m.expect("a message"))
-        .filter(|m| m.channel.topic == "/events")
-        .map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).expect("json")["message"].to_string())
-        .collect();
+    let events: Vec<String> =
+        common::logged(&log, "/events").iter().map(|e| e["message"].to_string()).collect();
     assert_eq!(events.len(), 3, "{events:?}");
     assert!(
         events[0].contains("Halt") && events[1].contains("Running") && events[2].contains("Halt"),

@@ -32,3 +32,14 @@ pub fn rendered_frames(n: usize) -> Vec<host::vision::OwnedFrame> {
     }
     frames
 }
+
+/// The messages on `topic` of the match log at `path`, as JSON.
+pub fn logged(path: &std::path::Path, topic: &str) -> Vec<serde_json::Value> {
+    let bytes = std::fs::read(path).expect("the log");
+    mcap::MessageStream::new(&bytes)
+        .expect("mcap")
+        .map(|m| m.expect("a message"))
+        .filter(|m| m.channel.topic == topic)
+        .map(|m| serde_json::from_slice(&m.data).expect("json"))
+        .collect()
+}
