@@ -1347,8 +1347,8 @@ mod play {
         };
         brain.field = field;
         let team = a.team()?;
-        let mut link =
-            FiraLink::open(a.vision, a.command, team, field, robots).map_err(anyhow::Error::msg)?;
+        let mut link = FiraLink::open(a.vision, a.command, team, field, (robots, &brain.robot))
+            .map_err(anyhow::Error::msg)?;
         let first = FIT_SEEDS.saturating_add(seed);
         let mut poses = Vec::new();
         for k in 0..trials {

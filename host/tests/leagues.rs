@@ -406,14 +406,14 @@ fn fit_time_fits_t_hat_on_goto_runs_over_firasims_protocol() {
     assert!(fit.status.success(), "{}{out}", String::from_utf8_lossy(&fit.stderr));
     assert!(server.status.success(), "{}", String::from_utf8_lossy(&server.stderr));
     eprintln!("{out}");
-    // Most runs arrive and settle, and four finite coefficients come out.
+    // Nearly every run arrives and settles, and four finite coefficients come out.
     let finished: u64 = out
         .split("pose (FIRASim): ")
         .nth(1)
         .and_then(|r| r.split_whitespace().next())
         .and_then(|n| n.parse().ok())
         .expect("the runs that finished");
-    assert!(finished >= 12, "{out}");
+    assert!(finished >= 20, "{out}");
     let coefficients: Vec<f64> = out
         .split("coefficients: [")
         .nth(1)

@@ -604,13 +604,15 @@ pub struct FiraLink {
     team: TeamColor,
     field: FieldGeometry,
     robots: u8,
+    robot_half_size: f32,
 }
 
 /// Frames a FIRASim goto trial waits after placing the robot, for the world model to settle.
 pub const FIRA_SETTLE_FRAMES: u32 = 15;
 
 impl FiraLink {
-    /// Listening on `vision`, sending to `command`, for `team` of `robots` on `field`.
+    /// Listening on `vision`, sending to `command`, for `team` of `robots` of the model `robot`
+    /// on `field`.
     ///
     /// # Errors
     /// A socket could not be bound (named).
@@ -619,7 +621,7 @@ impl FiraLink {
         command: std::net::SocketAddr,
         team: TeamColor,
         field: FieldGeometry,
-        robots: u8,
+        (robots, robot): (u8, &RobotModel),
     ) -> Result<Self, String> {
         use crate::io::{
             firasim::{FiraCommands, FiraVision, WHEEL_RADIUS_M},
@@ -633,6 +635,7 @@ impl FiraLink {
             team,
             field,
             robots,
+            robot_half_size: robot.half_size_m,
         })
     }
 
@@ -645,13 +648,26 @@ impl FiraLink {
         }
     }
 
-    /// Puts our robot 0 at `pose`, our others along our goal line and the ball in a corner.
+    /// Where the robots not in the trial stand: against the side walls near our goal line, 12 cm
+    /// apart, ours (but robot 0) on one, theirs on the other (as (ours, id, place)).
+    fn parked(&self) -> impl Iterator<Item = (bool, u8, Vec2)> + '_ {
+        let hx = self.field.half_length();
+        let wall = self.field.half_width() - self.robot_half_size - 0.005;
+        let along = move |id: u8| -hx + 0.1 + 0.12 * f32::from(id);
+        (1..self.robots)
+            .map(move |id| (true, id, Vec2::new(along(id), -wall)))
+            .chain((0..self.robots).map(move |id| (false, id, Vec2::new(along(id), wall))))
+    }
+
+    /// Puts our robot 0 at `pose`, our others along one side wall, the other team's along the
+    /// other (out of the way: a target within a robot's clearance cannot be reached) and the
+    /// ball in a corner.
     fn place(&self, (p, heading): (Vec2, f32)) -> Result<(), String> {
         use prost::Message;
 
         use crate::io::firasim::wire;
         let yellow = self.team == TeamColor::Yellow;
-        let robot = |id: u8, x: f32, y: f32, h: f32| wire::RobotReplacement {
+        let robot = |yellowteam: bool, id: u8, x: f32, y: f32, h: f32| wire::RobotReplacement {
             position: Some(wire::Robot {
                 robot_id: u32::from(id),
                 x: f64::from(x),
@@ -659,16 +675,12 @@ impl FiraLink {
                 orientation: f64::from(h.to_degrees()),
                 ..Default::default()
             }),
-            yellowteam: yellow,
+            yellowteam,
             turnon: true,
         };
         let (hx, hy) = (self.field.half_length(), self.field.half_width());
-        let mut robots = vec![robot(0, p.x, p.y, heading)];
-        for id in 1..self.robots {
-            // Parked by the far side wall, out of the way.
-            let x = -hx + 0.1 + 0.12 * f32::from(id);
-            robots.push(robot(id, x, -hy + 0.05, 0.0));
-        }
+        let mut robots = vec![robot(yellow, 0, p.x, p.y, heading)];
+        robots.extend(self.parked().map(|(ours, id, at)| robot(ours == yellow, id, at.x, at.y, 0.0)));
         let ball =
             wire::BallReplacement { x: f64::from(hx - 0.03), y: f64::from(hy - 0.03), vx: 0.0, vy: 0.0 };
         let packet =
@@ -695,9 +707,13 @@ pub fn firasim_goto(
     use crate::runtime;
     let mut rng = Pcg64::seed_from_u64(seed);
     let robot = brain.robot;
+    // The start and the target out of the parked robots' way (kept out of the brain's
+    // clearance round them, as the goto trials keep their obstacles off the target).
+    let keep_clear = 2.0 * robot.radius_m() + brain.motion.obstacle_clearance_m + 0.01;
+    let clear = |p: Vec2| link.parked().all(|(_, _, q)| (p - q).length() > keep_clear);
     let (start, target) = loop {
         let (s, t) = (legal_pose(&mut rng, &link.field, &robot), legal_pose(&mut rng, &link.field, &robot));
-        if (t.0 - s.0).length() >= 0.3 {
+        if (t.0 - s.0).length() >= 0.3 && clear(s.0) && clear(t.0) {
             break (s, t);
         }
     };
