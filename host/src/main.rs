@@ -865,7 +865,8 @@ fn firasim_client(a: &FirasimArgs) -> Result<()> {
         link.vision,
         link.command
     );
-    // Without VSSReferee play runs throughout, yellow attacking −x (FIRASim's frame).
+    // Without VSSReferee play runs throughout, yellow attacking −x (FIRASim's frame), with
+    // FIRASim's score.
     let mut game: Box<dyn host::io::referee::GameSource> = match a.referee {
         Some(addr) => Box::new(
             host::io::vssref::VssReferee::open(
@@ -878,7 +879,7 @@ fn firasim_client(a: &FirasimArgs) -> Result<()> {
             )
             .with_context(|| format!("VSSReferee on {addr}"))?,
         ),
-        None => Box::new(proto::msg::GameState::new(proto::msg::GameCommand::Running, -1.0)),
+        None => Box::new(source.scoreboard()),
     };
     let stats = play_logged(&mut source, &mut sink, brain_config, game.as_mut(), log, |_| {}, &stop)?;
     let v = source.stats();

@@ -119,6 +119,12 @@ fn server_and_eyes() -> (SimServer, UdpSocket) {
     server_and_eyes_with(None)
 }
 
+/// The server's next frame's `Environment`.
+fn next_environment_after(server: &mut SimServer, eyes: &UdpSocket) -> Environment {
+    server.frame().expect("a frame");
+    next_environment(eyes)
+}
+
 fn next_environment(eyes: &UdpSocket) -> Environment {
     let mut buf = vec![0; 16 * 1024];
     let n = eyes.recv(&mut buf).expect("an Environment");
@@ -225,6 +231,13 @@ fn the_client_answers_each_environment_with_its_commands_and_refuses_bad_ones() 
         assert!(cmds.iter().all(|c| !c.yellowteam && c.wheel_left.is_finite() && c.wheel_right.is_finite()));
     }
     assert_eq!((source.stats().frames, source.stats().refused), (300, 1));
+    // Without a referee the game follows FIRASim's score: an Environment with goals in it.
+    let mut board = source.scoreboard();
+    let scored = Environment { goals_yellow: 2, goals_blue: 1, ..next_environment_after(&mut server, &eyes) };
+    fira.send_to(&scored.encode_to_vec(), vision).expect("send");
+    host::io::source::DetectionSource::next_detections(&mut source).expect("vision").expect("a frame");
+    let g = host::io::referee::GameSource::game(&mut board);
+    assert_eq!((g.goals_yellow, g.goals_blue, g.command()), (2, 1, Ok(proto::msg::GameCommand::Running)));
     latencies.sort();
     eprintln!(
         "FIRASim client, Environment received to Commands sent (loopback, 300 frames): median {:?}, 99th percentile {:?}",

@@ -367,9 +367,21 @@ pub struct FiraVision {
     field: FieldGeometry,
     robots: u8,
     frames: u64,
-    last_game: GameState,
+    /// The game state of the last good `Environment`, shared with its [`Scoreboard`]s.
+    last_game: std::rc::Rc<std::cell::Cell<GameState>>,
     /// FIRASim's field was found other than ours (told once).
     field_differs: bool,
+}
+
+/// FIRASim's score as a game source (without a referee): running throughout, yellow
+/// attacking −x, the goals as the last `Environment` that reached its [`FiraVision`] says.
+#[derive(Debug, Clone)]
+pub struct Scoreboard(std::rc::Rc<std::cell::Cell<GameState>>);
+
+impl super::referee::GameSource for Scoreboard {
+    fn game(&mut self) -> GameState {
+        self.0.get()
+    }
 }
 
 /// Whether FIRASim's `field` is not `ours` (by more than a centimetre anywhere).
@@ -395,7 +407,7 @@ impl FiraVision {
             field,
             robots,
             frames: 0,
-            last_game: game(&Environment::default()),
+            last_game: std::rc::Rc::new(std::cell::Cell::new(game(&Environment::default()))),
             field_differs: false,
         })
     }
@@ -413,7 +425,12 @@ impl FiraVision {
 
     /// The game state of the last good `Environment` (its score).
     pub fn game(&self) -> GameState {
-        self.last_game
+        self.last_game.get()
+    }
+
+    /// A game source that follows the score of the `Environment`s this source takes.
+    pub fn scoreboard(&self) -> Scoreboard {
+        Scoreboard(self.last_game.clone())
     }
 
     /// The address it listens on.
@@ -454,7 +471,7 @@ impl DetectionSource for FiraVision {
             match env.and_then(|env| Ok((detections(&env, &self.field, self.robots)?, game(&env)))) {
                 Ok((frame, game)) => {
                     self.frames += 1;
-                    self.last_game = game;
+                    self.last_game.set(game);
                     return Ok(Some(frame));
                 }
                 Err(e) => self.datagrams.refuse(&e),
