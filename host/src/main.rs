@@ -507,6 +507,23 @@ fn main() -> Result<()> {
     }
 }
 
+/// A flag that Ctrl-C (or SIGTERM) sets, for a loop to end on after the step in hand.
+fn stop_on_ctrl_c() -> Result<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
+        .context("cannot watch for Ctrl-C")?;
+    Ok(stop)
+}
+
+/// The configuration file at `path`, or the defaults without one.
+fn host_config(path: Option<&std::path::Path>) -> Result<host::config::HostConfig> {
+    match path {
+        Some(p) => host::config::HostConfig::load(p).map_err(anyhow::Error::msg),
+        None => Ok(host::config::HostConfig::default()),
+    }
+}
+
 /// A new log's path in `dir` (created if need be): `<dir>/<what>-<unix ms>.mcap`.
 fn new_log_path(dir: &std::path::Path, what: &str) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
@@ -567,11 +584,7 @@ struct FieldSetup {
 
 impl FieldSetup {
     fn read(a: &MatchArgs) -> Result<Self> {
-        let file = match &a.config {
-            Some(p) => host::config::HostConfig::load(p).map_err(anyhow::Error::msg)?,
-            None => host::config::HostConfig::default(),
-        };
-        Ok(Self { file })
+        Ok(Self { file: host_config(a.config.as_deref())? })
     }
 
     /// The brain's configuration with our colour, and the game state with our side.
@@ -787,10 +800,7 @@ fn field_match(a: &MatchArgs) -> Result<()> {
     let radio_config = setup.radio(a);
     // Every input is checked before the radio opens, so a bad one never moves a robot.
     // Ctrl-C (or SIGTERM) ends the loop after the tick in hand, so the log is closed whole.
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
-        .context("cannot watch for Ctrl-C")?;
+    let stop = stop_on_ctrl_c()?;
     let (mut source, seeing) = setup.detections(a, brain_config.field, &stop)?;
     let viewer = a.viewer.serve(setup.file.field_match.viewer, &brain_config.field)?;
     let (log, log_path) = setup.log(a, &brain_config)?;
@@ -837,10 +847,7 @@ fn firasim_client(a: &FirasimArgs) -> Result<()> {
     use host::io::firasim::{FiraCommands, FiraVision, WHEEL_RADIUS_M};
     let link = &a.link;
     let (field, robots) = vss_preset(&link.preset)?;
-    let file = match &link.config {
-        Some(p) => host::config::HostConfig::load(p).map_err(anyhow::Error::msg)?,
-        None => host::config::HostConfig::default(),
-    };
+    let file = host_config(link.config.as_deref())?;
     let team = link.team()?;
     let mut brain_config = file.brain;
     brain_config.team = team;
@@ -848,10 +855,7 @@ fn firasim_client(a: &FirasimArgs) -> Result<()> {
     if link.config.is_none() {
         brain_config.robot = proto::geom::RobotModel::VSS;
     }
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
-        .context("cannot watch for Ctrl-C")?;
+    let stop = stop_on_ctrl_c()?;
     let mut source = FiraVision::open(link.vision, field, robots)?.with_stop(stop.clone());
     let mut sink = FiraCommands::open(link.command, team, WHEEL_RADIUS_M)?;
     let path = match &a.log {
@@ -1184,10 +1188,7 @@ mod play {
             lp.brain.config(),
         )?;
         // Ctrl-C (or SIGTERM) ends the match after the step in hand, its log closed whole.
-        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-        let flag = stop.clone();
-        ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
-            .context("cannot watch for Ctrl-C")?;
+        let stop = super::stop_on_ctrl_c()?;
         let stopped = || stop.load(std::sync::atomic::Ordering::Relaxed);
         let mut printed = 0;
         while !lp.finished() && !stopped() {
@@ -1393,10 +1394,7 @@ mod play {
             seed: a.seed,
         };
         let mut server = SimServer::open(config).with_context(|| format!("sim-server on {}", a.command))?;
-        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-        let flag = stop.clone();
-        ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
-            .context("cannot watch for Ctrl-C")?;
+        let stop = super::stop_on_ctrl_c()?;
         tracing::info!("sim-server: {} on {}, Environment to {}", a.preset, a.command, a.vision);
         let started = Instant::now();
         let s = server.run(&stop)?;

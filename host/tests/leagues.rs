@@ -291,7 +291,7 @@ fn vssreferee_commands_change_the_game_state_and_a_restart_gets_our_placement() 
     assert_eq!(referee.game().command(), Ok(GameCommand::Running));
     call(wire::Foul::Halt, wire::Color::None);
     assert_eq!(referee.game().command(), Ok(GameCommand::Halt));
-    assert_eq!(referee.counts, (3, 1, 1), "commands taken, refused, placements sent");
+    assert_eq!(referee.counts(), (3, 1, 1), "commands taken, refused, placements sent");
 }
 
 #[test]
@@ -365,7 +365,7 @@ fn the_ssl_game_controllers_messages_change_the_game_state_over_udp() {
     gc.send_to(b"garbage", to).expect("send");
     std::thread::sleep(Duration::from_millis(30));
     assert_eq!(referee.game().command(), Ok(GameCommand::Running), "a bad datagram changes nothing");
-    assert_eq!(referee.counts, (2, 1));
+    assert_eq!(referee.counts(), (2, 1));
 }
 
 #[test]

@@ -9,7 +9,7 @@
 //! works in millimetres, origin at the field's centre, angles in radians: the same frame as
 //! ours once in metres.
 
-use std::net::{SocketAddr, UdpSocket};
+use std::net::SocketAddr;
 
 use proto::{
     geom::FieldGeometry,
@@ -589,11 +589,9 @@ pub fn game_state(r: &wire::Referee, before: GameState) -> Result<GameState, Ref
 /// dropped and counted; the game stays as it was.
 #[derive(Debug)]
 pub struct SslReferee {
-    socket: UdpSocket,
+    messages: Datagrams,
     state: GameState,
-    buf: Vec<u8>,
-    /// Messages taken and refused.
-    pub counts: (u64, u64),
+    taken: u64,
 }
 
 impl SslReferee {
@@ -602,32 +600,26 @@ impl SslReferee {
     /// # Errors
     /// The address cannot be bound (named).
     pub fn open(addr: SocketAddr, sides: GameState) -> Result<Self, std::io::Error> {
-        let socket = super::udp::receiver(addr)?;
-        socket.set_nonblocking(true)?;
         let state = GameState { command: GameCommand::Halt as u8, ..sides };
-        Ok(Self { socket, state, buf: vec![0; 64 * 1024], counts: (0, 0) })
+        Ok(Self { messages: Datagrams::open_polled(addr, "SSL game controller")?, state, taken: 0 })
     }
 
     /// The address it listens on.
     pub fn local_addr(&self) -> Option<SocketAddr> {
-        self.socket.local_addr().ok()
+        self.messages.local_addr()
+    }
+
+    /// Messages taken and refused.
+    pub fn counts(&self) -> (u64, u64) {
+        (self.taken, self.messages.refused)
     }
 }
 
 impl GameSource for SslReferee {
     fn game(&mut self) -> GameState {
         use prost::Message;
-        loop {
-            let n = match self.socket.recv(&mut self.buf) {
-                Ok(n) => n,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
-                Err(e) => {
-                    tracing::warn!("SSL game controller: {e}");
-                    break;
-                }
-            };
-            let next = wire::Referee::decode(&self.buf[..n])
+        while let Some(bytes) = self.messages.poll() {
+            let next = wire::Referee::decode(bytes)
                 .map_err(|e| Refused::NotMessage { what: "SSL Referee message", reason: e.to_string() })
                 .and_then(|r| game_state(&r, self.state));
             match next {
@@ -636,12 +628,9 @@ impl GameSource for SslReferee {
                         tracing::info!("SSL game controller: {:?}", s.command());
                     }
                     self.state = s;
-                    self.counts.0 += 1;
+                    self.taken += 1;
                 }
-                Err(e) => {
-                    self.counts.1 += 1;
-                    tracing::warn!("SSL game controller: a datagram refused ({e}); the game stays as it was");
-                }
+                Err(e) => self.messages.refuse(&e),
             }
         }
         self.state

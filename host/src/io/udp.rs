@@ -78,6 +78,32 @@ impl Datagrams {
         Ok(Self { socket, buf: vec![0; MAX_DATAGRAM], what: what.into(), stop: None, refused: 0 })
     }
 
+    /// Listening on `addr` for `what` without waiting: for a source read between ticks
+    /// ([`Datagrams::poll`]), a referee say.
+    ///
+    /// # Errors
+    /// The address cannot be bound (named).
+    pub fn open_polled(addr: SocketAddr, what: &str) -> Result<Self, std::io::Error> {
+        let socket = receiver(addr)?;
+        socket.set_nonblocking(true)?;
+        Ok(Self { socket, buf: vec![0; MAX_DATAGRAM], what: what.into(), stop: None, refused: 0 })
+    }
+
+    /// The next datagram waiting, if any (a socket error is warned of and ends the poll).
+    pub fn poll(&mut self) -> Option<&[u8]> {
+        loop {
+            match self.socket.recv(&mut self.buf) {
+                Ok(n) => return Some(&self.buf[..n]),
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => return None,
+                Err(e) => {
+                    tracing::warn!("{}: {e}", self.what);
+                    return None;
+                }
+            }
+        }
+    }
+
     /// Ends the wait (`Ok(None)`) once `stop` is set.
     pub fn with_stop(mut self, stop: std::sync::Arc<std::sync::atomic::AtomicBool>) -> Self {
         self.stop = Some(stop);
@@ -113,7 +139,8 @@ impl Datagrams {
         }
     }
 
-    /// Counts a datagram that made nothing, and why.
+    /// Counts a datagram that made nothing, and why (warned of the first time, each later one
+    /// a detail).
     pub fn refuse(&mut self, why: &dyn std::fmt::Display) {
         if self.refused == 0 {
             tracing::warn!("{}: a datagram refused ({why}); more are told with -vv", self.what);

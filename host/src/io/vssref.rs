@@ -337,7 +337,7 @@ pub fn our_placement(
 /// counted, and the game stays as it was. Halted until the first command.
 #[derive(Debug)]
 pub struct VssReferee {
-    socket: UdpSocket,
+    commands: udp::Datagrams,
     placements: UdpSocket,
     placement_addr: SocketAddr,
     team: TeamColor,
@@ -346,9 +346,8 @@ pub struct VssReferee {
     robot: RobotModel,
     state: GameState,
     quadrant: wire::Quadrant,
-    buf: Vec<u8>,
-    /// Commands taken, datagrams refused, placements sent.
-    pub counts: (u64, u64, u64),
+    taken: u64,
+    placed: u64,
 }
 
 impl VssReferee {
@@ -365,10 +364,8 @@ impl VssReferee {
         field: FieldGeometry,
         robot: RobotModel,
     ) -> Result<Self, std::io::Error> {
-        let socket = udp::receiver(commands)?;
-        socket.set_nonblocking(true)?;
         Ok(Self {
-            socket,
+            commands: udp::Datagrams::open_polled(commands, "VSSReferee")?,
             placements: udp::sender(placements)?,
             placement_addr: placements,
             team,
@@ -377,19 +374,23 @@ impl VssReferee {
             robot,
             state: GameState::new(GameCommand::Halt, -1.0),
             quadrant: wire::Quadrant::NoQuadrant,
-            buf: vec![0; 4096],
-            counts: (0, 0, 0),
+            taken: 0,
+            placed: 0,
         })
     }
 
     /// The address it listens on.
     pub fn local_addr(&self) -> Option<SocketAddr> {
-        self.socket.local_addr().ok()
+        self.commands.local_addr()
     }
 
-    fn take(&mut self, n: usize) -> Result<(), Refused> {
-        let cmd = wire::Command::decode(&self.buf[..n]).map_err(|e| Refused::NotCommand(e.to_string()))?;
-        let next = game_state(&cmd, self.state)?;
+    /// Commands taken, datagrams refused, placements sent.
+    pub fn counts(&self) -> (u64, u64, u64) {
+        (self.taken, self.commands.refused, self.placed)
+    }
+
+    fn take(&mut self, cmd: &wire::Command) -> Result<(), Refused> {
+        let next = game_state(cmd, self.state)?;
         let quadrant = wire::Quadrant::try_from(cmd.foul_quadrant).unwrap_or(wire::Quadrant::NoQuadrant);
         let restart = !matches!(
             next.command(),
@@ -398,7 +399,7 @@ impl VssReferee {
         if restart && (next != self.state || quadrant != self.quadrant) {
             let p = our_placement(&next, quadrant, self.team, self.robots, &self.field, &self.robot);
             match self.placements.send_to(&p.encode_to_vec(), self.placement_addr) {
-                Ok(_) => self.counts.2 += 1,
+                Ok(_) => self.placed += 1,
                 Err(e) => {
                     tracing::warn!("VSSReferee: our placement not sent to {}: {e}", self.placement_addr)
                 }
@@ -414,21 +415,11 @@ impl VssReferee {
 
 impl GameSource for VssReferee {
     fn game(&mut self) -> GameState {
-        loop {
-            match self.socket.recv(&mut self.buf) {
-                Ok(n) => match self.take(n) {
-                    Ok(()) => self.counts.0 += 1,
-                    Err(e) => {
-                        self.counts.1 += 1;
-                        tracing::warn!("VSSReferee: a datagram refused ({e}); the game stays as it was");
-                    }
-                },
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-                Err(e) => {
-                    tracing::warn!("VSSReferee: {e}");
-                    break;
-                }
+        while let Some(bytes) = self.commands.poll() {
+            let cmd = wire::Command::decode(bytes).map_err(|e| Refused::NotCommand(e.to_string()));
+            match cmd.and_then(|cmd| self.take(&cmd)) {
+                Ok(()) => self.taken += 1,
+                Err(e) => self.commands.refuse(&e),
             }
         }
         self.state

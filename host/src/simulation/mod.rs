@@ -107,6 +107,14 @@ enum Rival {
     Brain { brain: Box<Brain>, packer: CommandPacker },
 }
 
+/// The game of a simulated match: normal play, halted once it is `finished`, yellow attacking
+/// the goal at `yellow_sign` · x > 0, the goals of yellow and blue.
+pub fn game_state(finished: bool, yellow_sign: f32, [yellow, blue]: [u32; 2]) -> GameState {
+    let command = if finished { GameCommand::Halt } else { GameCommand::Running };
+    let goals = |n: u32| u16::try_from(n).unwrap_or(u16::MAX);
+    GameState { goals_yellow: goals(yellow), goals_blue: goals(blue), ..GameState::new(command, yellow_sign) }
+}
+
 /// The brain's ball estimate at one tick and the simulator's true ball then, in the field
 /// frame (m, m/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -323,11 +331,7 @@ impl SimLoop {
     /// The game as the referee has it: normal play, halted once the match is over (normal play
     /// with yellow attacking +x without a referee).
     pub fn game_state(&self) -> GameState {
-        let command = if self.finished() { GameCommand::Halt } else { GameCommand::Running };
-        let mut g = GameState::new(command, self.attack_sign(TeamColor::Yellow));
-        let [yellow, blue] = self.score().map(|n| u16::try_from(n).unwrap_or(u16::MAX));
-        (g.goals_yellow, g.goals_blue) = (yellow, blue);
-        g
+        game_state(self.finished(), self.attack_sign(TeamColor::Yellow), self.score())
     }
 
     /// One physics step; when a camera frame arrives, one tick of each team and one radio

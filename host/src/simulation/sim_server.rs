@@ -16,7 +16,6 @@ use std::{
 };
 
 use prost::Message;
-use proto::msg::{GameCommand, GameState};
 use proto::{
     geom::FieldGeometry,
     msg::{CommandSet, TeamColor, WheelCommand},
@@ -450,10 +449,9 @@ impl SimServer {
                     }
                     Some(Inside::Brain { brain, packer }) => {
                         let team = brain.config().team;
-                        let mut game =
-                            GameState::new(GameCommand::Running, self.referee.attack_sign(TeamColor::Yellow));
-                        [game.goals_yellow, game.goals_blue] =
-                            self.referee.score().map(|n| u16::try_from(n).unwrap_or(u16::MAX));
+                        let r = &self.referee;
+                        let game =
+                            super::game_state(r.finished(), r.attack_sign(TeamColor::Yellow), r.score());
                         let now = Some(self.sim.time());
                         let mut radio = SimRadio { sim: &mut self.sim, team, packer };
                         // The simulator's radio cannot fail.
