@@ -664,6 +664,7 @@ impl Brain {
             field: &c.field,
             ball: &c.world.ball,
             mates: &mates,
+            opponents: &self.world.theirs,
         };
         // A cover is a goto that keeps off the ball from its upfield side (never pushing it
         // towards our goal).

@@ -54,6 +54,9 @@ pub struct MotionConfig {
     pub near_obstacle_gain: f32,
     /// The robot's body is kept this far off the walls at whatever heading it has, m.
     pub wall_gap_m: f32,
+    /// A robot at the walls' bounds facing out of them turns on the spot first: by the error
+    /// there is when it is within this of the way it wants, else a quarter turn, rad.
+    pub wall_turn_exact_rad: f32,
     /// This near a pose's target the robot goes straight to the point and turns there, m.
     pub direct_within_m: f32,
     /// A position is reached within this distance, m.
@@ -103,6 +106,7 @@ impl Default for MotionConfig {
             near_obstacle_speed_m_s: 0.5,
             near_obstacle_gain: 1.5,
             wall_gap_m: 0.01,
+            wall_turn_exact_rad: core::f32::consts::FRAC_PI_4,
             direct_within_m: 0.04,
             arrive_distance_m: 0.012,
             final_radius_m: 0.04,
@@ -326,9 +330,15 @@ fn drive_forward(
     // Straight on would run into an obstacle: turn first (on the spot), then go.
     let lookahead = 0.05 + 0.3 * v;
     // Facing into a wall it is at, it would press its body into it: turn first (on the spot).
-    let delta = if delta.abs() > 0.3
-        && (heading_blocked(p, pose.heading, lookahead, obstacles) || bounds.faces_out(p, pose.heading))
-    {
+    // Near the way it wants, by the error there is: a quarter turn asked for there spun a
+    // goalkeeper on its line (outside these bounds) past its heading and back, for seconds,
+    // while shots rolled in.
+    let blocked = heading_blocked(p, pose.heading, lookahead, obstacles);
+    let out = bounds.faces_out(p, pose.heading);
+    if !blocked && out && delta.abs() > 0.3 && delta.abs() <= cfg.wall_turn_exact_rad {
+        return Drive { wheels: turn_on_spot(cfg, robot.half_track_m, delta), t_hat, arrived: false };
+    }
+    let delta = if delta.abs() > 0.3 && (blocked || out) {
         core::f32::consts::FRAC_PI_2.copysign(delta)
     } else {
         delta
@@ -381,6 +391,33 @@ mod tests {
     use super::*;
 
     const FIELD: Vec2 = Vec2::new(1.37, 0.76);
+
+    #[test]
+    fn a_goalie_on_its_line_facing_a_little_out_turns_by_its_error_not_a_quarter_turn() {
+        // On its line (nearer the end wall than the walls' bounds), facing 30° out of the field
+        // from along the line, going up the line: it turns back on the spot, no faster than
+        // stops within those 30° (a quarter turn asked for spun it 120° past and back).
+        let cfg = MotionConfig::default();
+        let robot = RobotModel::CMUNITED99;
+        let half = core::f32::consts::FRAC_PI_2;
+        let goal = Goal {
+            target: Vec2::new(-1.285, -0.05),
+            heading: Some(half),
+            arrive_in_s: None,
+            facing: Facing::Either,
+            final_stage: false,
+        };
+        let error = 30f32.to_radians();
+        let pose = Pose { position: Vec2::new(-1.261, -0.411), heading: half + error, reversing: false };
+        let w = drive(&cfg, &robot, pose, &goal, &[], FIELD).wheels;
+        assert!(w.left > 0.0 && (w.left + w.right).abs() < 1e-6, "turns clockwise on the spot: {w:?}");
+        let rate = w.left / robot.half_track_m;
+        assert!(rate <= stoppable_turn_rate(&cfg, error) + 1e-3, "{rate} rad/s");
+        // Far off the way it wants (60°), the quarter turn as before: faster than that.
+        let far = Pose { heading: half + 2.0 * error, ..pose };
+        let q = drive(&cfg, &robot, far, &goal, &[], FIELD).wheels;
+        assert!(q.left > w.left && (q.left + q.right).abs() < 1e-6, "{q:?} against {w:?}");
+    }
 
     #[test]
     fn a_target_behind_is_turned_to_by_a_kicker_and_backed_into_otherwise() {

@@ -95,6 +95,10 @@ pub struct ShootConfig {
     /// A kick's path is stopped by a teammate ([`Context::mates`]) it passes within the
     /// teammate's reach (half diagonal) plus the ball's radius plus this, m (teammates move).
     pub mate_margin_m: f32,
+    /// Share of its speed towards an opponent that a ball kicked into one keeps coming back
+    /// (dimensionless; the simulator's robots 0.2 and ball 0.6, averaged as rapier combines
+    /// them: a 3.7 m/s shot came back off one at 1.6 m/s).
+    pub robot_restitution: f32,
 }
 
 impl Default for ShootConfig {
@@ -129,6 +133,7 @@ impl Default for ShootConfig {
             corner_gap_m: 0.0,
             corner_arrive_m: 0.04,
             mate_margin_m: 0.02,
+            robot_restitution: 0.4,
         }
     }
 }
@@ -441,7 +446,10 @@ pub enum KickEnd {
 /// with its wall bounces, to where it ends within the horizon: a teammate in the way
 /// ([`Context::mates`]) ends it where it would meet them (a ball kicked into a robot comes back
 /// off it: in our half that is a danger, as a clear into a teammate was, straight back at our
-/// goal).
+/// goal); an opponent in the way ([`Context::opponents`]) bounces it back, as off a round
+/// body of the robots' reach giving back [`ShootConfig::robot_restitution`] of the normal
+/// speed (in the tournaments every goal against the simulator's `wall` and `idle` teams was a
+/// shot of ours come back off one of them and deflected into our goal by one of ours).
 ///
 /// A ball coming back through our half counts as [`KickEnd::Ours`] when faster than
 /// `danger_m_s` there (0: always).
@@ -455,6 +463,18 @@ pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, dan
         s = roll(cx.ball, cx.field, s, s.t + STEP_S);
         if cx.mates.iter().any(|&m| (m - s.position).length_squared() < reach * reach) {
             return KickEnd::Field(s.position);
+        }
+        // Not an opponent at the ball (within the pressed distance of where it starts): a kick
+        // into it is a tackle, and not kicking lets it push the ball our way (against the
+        // `chaser` team, bouncing off those too doubled our own goals).
+        for &o in cx.opponents.iter().filter(|&&o| (o - ball).length() >= cfg.pressed_within_m) {
+            let off = s.position - o;
+            // Bounced once, as it comes in: going away, it has been.
+            if off.length_squared() < reach * reach && s.velocity.dot(off) < 0.0 {
+                let n = off.normalize_or(-s.velocity.normalize_or(Vec2::X));
+                s.velocity -= n * ((1.0 + cfg.robot_restitution) * s.velocity.dot(n));
+                s.spin = 0.0;
+            }
         }
         match cx.field.goal_side(s.position.x, s.position.y) {
             Some(side) if side > 0.0 => return KickEnd::Theirs,
@@ -526,6 +546,7 @@ mod tests {
             field: &field,
             ball: &c.world.ball,
             mates: &[],
+            opponents: &[],
         };
         f(&cx, &c.skills.shoot)
     }
@@ -664,6 +685,28 @@ mod tests {
             let far = [Vec2::new(0.6, 0.0)];
             let shot = Vec2::new(3.0, 0.0);
             assert!(kick_allowed(&Context { mates: &far, ..*cx }, cfg, Vec2::new(0.2, 0.0), shot, false));
+        });
+    }
+
+    #[test]
+    fn a_shot_into_an_opponent_comes_back_off_it_and_is_not_fired() {
+        with_context(|cx, cfg| {
+            // From just inside their half straight at the goal's centre, an opponent 0.4 m on
+            // in the way (the `idle` team's, as in the tournaments' own goals): the ball comes
+            // back through our half, so the kick is refused.
+            let ball = Vec2::new(0.35, -0.1);
+            let v = (Vec2::new(1.37, 0.0) - ball).normalize() * cx.robot.kick_speed_m_s;
+            assert!(kick_allowed(cx, cfg, ball, v, false), "alone it goes in");
+            let opponents = [ball + v.normalize() * 0.4];
+            let blocked = Context { opponents: &opponents, ..*cx };
+            assert_eq!(kick_end(&blocked, cfg, ball, v, 0.0), KickEnd::Ours);
+            assert!(!kick_allowed(&blocked, cfg, ball, v, false));
+            // One beside the path does not stop it.
+            let aside = [opponents[0] + v.normalize().perp() * 0.2];
+            assert_eq!(kick_end(&Context { opponents: &aside, ..*cx }, cfg, ball, v, 0.0), KickEnd::Theirs);
+            // One at the ball, pressing it, is tackled: the kick is fired.
+            let at_ball = [ball + v.normalize() * (cfg.pressed_within_m * 0.5)];
+            assert!(kick_allowed(&Context { opponents: &at_ball, ..*cx }, cfg, ball, v, false));
         });
     }
 

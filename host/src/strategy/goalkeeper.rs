@@ -94,10 +94,12 @@ pub enum Keeping {
 }
 
 impl Keeping {
-    /// The task that carries it out (the goalie faces along its line, so that it moves across
-    /// the goal driving straight).
-    pub fn task(&self) -> Task {
-        let across = core::f32::consts::FRAC_PI_2;
+    /// The task that carries it out for a goalie facing `heading` (rad): it faces along its
+    /// line, so that it moves across the goal driving straight, whichever way along it is
+    /// nearer (it drives either face first: a goalie facing down the line turned half round
+    /// to face up it, and let a shot in meanwhile).
+    pub fn task(&self, heading: f32) -> Task {
+        let across = core::f32::consts::FRAC_PI_2.copysign(heading.sin());
         match *self {
             Self::Save { entry } => Task::Goto { target: entry, heading: across },
             Self::Position { at } => Task::Cover { target: at, heading: across },
@@ -383,6 +385,21 @@ mod tests {
     }
 
     #[test]
+    fn the_goalie_faces_along_its_line_whichever_way_is_nearer() {
+        let half_pi = core::f32::consts::FRAC_PI_2;
+        let save = Keeping::Save { entry: Vec2::new(-1.28, 0.1) };
+        // Facing down the line (or nearly), it keeps facing down it: no half turn before it moves.
+        for (heading, across) in [(-1.5, -half_pi), (-2.9, -half_pi), (1.4, half_pi), (0.2, half_pi)] {
+            match save.task(heading) {
+                Task::Goto { heading: h, .. } => assert_eq!(h, across, "facing {heading}"),
+                t => panic!("{t:?}"),
+            }
+        }
+        let stand = Keeping::Position { at: Vec2::new(-1.28, 0.0) };
+        assert!(matches!(stand.task(-2.0), Task::Cover { heading, .. } if heading == -half_pi));
+    }
+
+    #[test]
     fn a_ball_pinned_between_the_goalie_and_an_opponent_is_held_still() {
         use crate::strategy::tests::scene_full;
         let cfg = GoalkeeperConfig::default();
@@ -393,7 +410,7 @@ mod tests {
         let pusher = Vec2::new(ball.x + 0.1, ball.y);
         scene_full(ball, Vec2::new(-0.4, 0.0), &[pusher], |s| {
             assert_eq!(keep(&cfg, s, me, ALONG, &[]), Keeping::Hold);
-            assert_eq!(Keeping::Hold.task(), Task::Stop);
+            assert_eq!(Keeping::Hold.task(0.3), Task::Stop);
         });
         // With the opponent a robot's length off, the slow ball is cleared as before.
         scene_full(ball, Vec2::ZERO, &[pusher + Vec2::new(0.15, 0.0)], |s| {

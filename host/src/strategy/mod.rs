@@ -263,7 +263,7 @@ impl Team {
                 Role::Goalkeeper => {
                     let blockers: heapless::Vec<Vec2, MAX_ROBOTS> =
                         defenders.iter().map(|d| d.position).collect();
-                    goalkeeper::keep(&cfg.goalkeeper, scene, r.position, r.heading, &blockers).task()
+                    goalkeeper::keep(&cfg.goalkeeper, scene, r.position, r.heading, &blockers).task(r.heading)
                 }
                 Role::Defender => {
                     let index = defenders.iter().position(|d| d.id == r.id).unwrap_or(0);
