@@ -85,8 +85,8 @@ pub struct Context<'a> {
     /// Teammates a kick must not hit (the robot itself and a pass's receiver left out), brain
     /// frame, m: a ball kicked into a teammate near it comes straight back.
     pub mates: &'a [Vec2],
-    /// The opponents, brain frame, m: a kick's path bounces off them as off a teammate (a shot
-    /// into an opponent in front of their goal comes back through our half).
+    /// The opponents, brain frame, m: a kick's path bounces off them (a shot into an opponent
+    /// in front of their goal comes back through our half; see [`shoot::kick_end`]).
     pub opponents: &'a [Vec2],
 }
 

@@ -92,8 +92,9 @@ pub struct ShootConfig {
     pub corner_gap_m: f32,
     /// … and the robot spins once within this distance of it, m.
     pub corner_arrive_m: f32,
-    /// A kick's path is stopped by a teammate ([`Context::mates`]) it passes within the
-    /// teammate's reach (half diagonal) plus the ball's radius plus this, m (teammates move).
+    /// A kick's path is stopped by a teammate ([`Context::mates`]), or bounced by an opponent
+    /// ([`Context::opponents`]), it passes within the robot's reach (half diagonal) plus the
+    /// ball's radius plus this, m (robots move).
     pub mate_margin_m: f32,
     /// Share of its speed towards an opponent that a ball kicked into one keeps coming back
     /// (dimensionless; the simulator's robots 0.2 and ball 0.6, averaged as rapier combines
@@ -459,15 +460,22 @@ pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, dan
     let steps = (f64::from(cfg.kick_horizon_s) / STEP_S).ceil() as u32;
     // A teammate is a body of our model: its corners' reach is ours.
     let reach = cx.corner_reach_m() + cfg.mate_margin_m;
+    // Not an opponent at the ball (within the pressed distance of where it starts): a kick into
+    // it is a tackle, and not kicking lets it push the ball our way (against the `chaser` team,
+    // bouncing off those too doubled our own goals).
+    let opponents: heapless::Vec<Vec2, MAX_OBSTACLES> = cx
+        .opponents
+        .iter()
+        .copied()
+        .filter(|&o| (o - ball).length() >= cfg.pressed_within_m)
+        .take(MAX_OBSTACLES)
+        .collect();
     for _ in 0..steps {
         s = roll(cx.ball, cx.field, s, s.t + STEP_S);
         if cx.mates.iter().any(|&m| (m - s.position).length_squared() < reach * reach) {
             return KickEnd::Field(s.position);
         }
-        // Not an opponent at the ball (within the pressed distance of where it starts): a kick
-        // into it is a tackle, and not kicking lets it push the ball our way (against the
-        // `chaser` team, bouncing off those too doubled our own goals).
-        for &o in cx.opponents.iter().filter(|&&o| (o - ball).length() >= cfg.pressed_within_m) {
+        for &o in &opponents {
             let off = s.position - o;
             // Bounced once, as it comes in: going away, it has been.
             if off.length_squared() < reach * reach && s.velocity.dot(off) < 0.0 {
