@@ -73,7 +73,8 @@ pub struct ShootConfig {
     /// shot's gate: a snap kick need only go upfield).
     pub snap_max_turn_rate_rad_s: f32,
     /// A kicked ball predicted to come back through our half faster than this is a danger to
-    /// our goal (the kick is not fired), m/s.
+    /// our goal (the kick is not fired: a snap kick's path, and an aimed shot's doubted paths;
+    /// see [`kick_allowed`]), m/s.
     pub rollback_danger_m_s: f32,
     /// A snap kick takes a ball within this fraction of the half size of the face's middle
     /// (the kicker plate covers the middle 80 %).
@@ -100,6 +101,11 @@ pub struct ShootConfig {
     /// (dimensionless; the simulator's robots 0.2 and ball 0.6, averaged as rapier combines
     /// them: a 3.7 m/s shot came back off one at 1.6 m/s).
     pub robot_restitution: f32,
+    /// A bank shot meets the wall at most this steeply (off the wall's direction), rad: a
+    /// steeper one comes back off the wall into the kicker's face, still moving in behind it,
+    /// and goes anywhere (on the tuning shots, balls by the long wall near their end wall
+    /// kicked at 80-85° ended deep in the corner).
+    pub bank_steepest_rad: f32,
 }
 
 impl Default for ShootConfig {
@@ -135,6 +141,7 @@ impl Default for ShootConfig {
             corner_arrive_m: 0.04,
             mate_margin_m: 0.02,
             robot_restitution: 0.4,
+            bank_steepest_rad: 75f32.to_radians(),
         }
     }
 }
@@ -159,7 +166,7 @@ fn aim_with_room(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> (
     };
     let mut aim = (target - ball).normalize_or(Vec2::X);
     if !has_room(aim)
-        && let Some(bank) = bank_shot(cx, ball, target)
+        && let Some(bank) = bank_shot(cx, cfg, ball, target)
         && has_room(bank)
     {
         return (bank, true);
@@ -411,8 +418,9 @@ pub const BANK_WITHIN_M: f32 = 0.15;
 /// y = ±(half width − radius) at x_w, where the slope after the bounce, e / a times the one
 /// before turned round (a the share of the along-wall speed kept, which depends on the slope:
 /// a few rounds settle it), leads to the target. `None` when the target is not ahead of the
-/// ball along x.
-pub fn bank_shot(cx: &Context, ball: Vec2, target: Vec2) -> Option<Vec2> {
+/// ball along x, or when the shot would meet the wall steeper than
+/// [`ShootConfig::bank_steepest_rad`].
+pub fn bank_shot(cx: &Context, cfg: &ShootConfig, ball: Vec2, target: Vec2) -> Option<Vec2> {
     let side = if ball.y >= 0.0 { 1.0 } else { -1.0 };
     // In the frame where the near wall is at +y.
     let (yb, yt) = (ball.y * side, target.y * side);
@@ -429,7 +437,8 @@ pub fn bank_shot(cx: &Context, ball: Vec2, target: Vec2) -> Option<Vec2> {
         xw = (b * ball.x + e * a * target.x) / (b + e * a);
         along = crate::filter::ball::along_factor(cx.ball, a, (xw - ball.x).max(1e-6));
     }
-    (xw > ball.x).then(|| Vec2::new(xw - ball.x, a * side).normalize())
+    let direction = Vec2::new(xw - ball.x, a * side).normalize_or_zero();
+    (xw > ball.x && direction.y.abs() <= cfg.bank_steepest_rad.sin()).then_some(direction)
 }
 
 /// Where a kick ends: into their goal (+x), into ours (-x), or on the field within the horizon.
@@ -512,7 +521,10 @@ pub fn kick_end(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, dan
 /// [`ShootConfig::doubt_turn_rad`] either way, and off walls that give back only
 /// [`ShootConfig::doubt_restitution`] of the model's restitution (a ball kicked against a wall
 /// it is at leaves softer and flatter than the model says), its path must not end in our goal
-/// or roll back through our half. (A snap kick, `lenient`, is not doubted: it is taken under
+/// or come back through our half faster than [`ShootConfig::rollback_danger_m_s`] (counting
+/// every slow roll back as a danger there too left a bank shot a window of 2°, narrower than
+/// the robots' heading at the kick, and the robot pushed the ball along the wall instead of
+/// kicking). (A snap kick, `lenient`, is not doubted: it is taken under
 /// pressure, and it is tried at each of [`KICK_STRENGTHS`], so the doubts would cost its path
 /// many times a tick.)
 fn kick_allowed(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, lenient: bool) -> bool {
@@ -531,7 +543,7 @@ fn kick_allowed(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, len
     let turned = |a: f32| Vec2::from_angle(a).rotate(velocity);
     [(cx, turned(cfg.doubt_turn_rad)), (cx, turned(-cfg.doubt_turn_rad)), (&soft_cx, velocity)]
         .into_iter()
-        .all(|(c, v)| kick_end(c, cfg, ball, v, danger) != KickEnd::Ours)
+        .all(|(c, v)| kick_end(c, cfg, ball, v, cfg.rollback_danger_m_s) != KickEnd::Ours)
 }
 
 #[cfg(test)]
@@ -564,14 +576,43 @@ mod tests {
         with_context(|cx, cfg| {
             let goal = Vec2::new(1.37, 0.0);
             for ball in [Vec2::new(0.6, 0.70), Vec2::new(0.3, -0.68), Vec2::new(1.0, 0.66)] {
-                let dir = bank_shot(cx, ball, goal).expect("a bank shot");
+                let dir = bank_shot(cx, cfg, ball, goal).expect("a bank shot");
                 // Towards the near wall, forwards.
                 assert!(dir.x > 0.0 && dir.y * ball.y > 0.0, "{ball}: {dir}");
                 assert_eq!(kick_end(cx, cfg, ball, dir * 4.0, 0.0), KickEnd::Theirs, "{ball}: {dir}");
             }
             // Not for a ball out in the open, nor one level with or past the target.
-            assert_eq!(bank_shot(cx, Vec2::new(0.5, 0.2), goal), None);
-            assert_eq!(bank_shot(cx, Vec2::new(1.36, 0.7), goal), None);
+            assert_eq!(bank_shot(cx, cfg, Vec2::new(0.5, 0.2), goal), None);
+            assert_eq!(bank_shot(cx, cfg, Vec2::new(1.36, 0.7), goal), None);
+        });
+    }
+
+    #[test]
+    fn a_bank_shot_steeper_than_the_limit_is_not_played() {
+        with_context(|cx, cfg| {
+            // By the long wall 0.14 m short of the goal line: off the wall into the goal is
+            // a shot at over 75° to it.
+            let (ball, goal) = (Vec2::new(1.23, 0.64), Vec2::new(1.37, 0.0));
+            let steep = ShootConfig { bank_steepest_rad: 90f32.to_radians(), ..*cfg };
+            let dir = bank_shot(cx, &steep, ball, goal).expect("a bank shot with no limit");
+            assert!(dir.y.asin() > cfg.bank_steepest_rad, "{dir}");
+            assert_eq!(bank_shot(cx, cfg, ball, goal), None);
+        });
+    }
+
+    #[test]
+    fn a_doubted_path_that_rolls_slowly_back_into_our_half_does_not_stop_a_bank_shot() {
+        with_context(|cx, cfg| {
+            // A bank shot 3° off its aim (the heading a robot has at the kick): in by the
+            // model; 4° further it misses, and comes back off their end wall slowly.
+            let (ball, goal) = (Vec2::new(0.561, 0.624), Vec2::new(1.37, 0.0));
+            let aim = bank_shot(cx, cfg, ball, goal).expect("a bank shot");
+            let v = Vec2::from_angle(3f32.to_radians()).rotate(aim) * (cx.robot.kick_speed_m_s + 0.5);
+            assert_eq!(kick_end(cx, cfg, ball, v, 0.0), KickEnd::Theirs);
+            let wider = Vec2::from_angle(cfg.doubt_turn_rad).rotate(v);
+            assert_eq!(kick_end(cx, cfg, ball, wider, 0.0), KickEnd::Ours);
+            assert_ne!(kick_end(cx, cfg, ball, wider, cfg.rollback_danger_m_s), KickEnd::Ours);
+            assert!(kick_allowed(cx, cfg, ball, v, false));
         });
     }
 
