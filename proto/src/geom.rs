@@ -8,8 +8,14 @@ use core::f32::consts::{PI, TAU};
 
 /// Normalises an angle to (-π, π], rad.
 pub fn wrap_angle(a: f32) -> f32 {
-    // `%` keeps the sign of `a + π`; one correction brings it to [0, 2π).
-    let mut r = (a + PI) % TAU;
+    // `%` keeps the sign of `a + π`; one correction brings it to [0, 2π). `%` is a software
+    // fmodf, dozens of instructions, and exact: it leaves |r| < 2π as it is, and on [2π, 4π)
+    // it is r − 2π, which a subtraction gives exactly there too (Sterbenz), so the call is
+    // left for angles further out (a difference of two wrapped angles never is).
+    let mut r = a + PI;
+    if r.abs() >= TAU {
+        r = if (TAU..2.0 * TAU).contains(&r) { r - TAU } else { r % TAU };
+    }
     if r < 0.0 {
         r += TAU;
     }
@@ -260,6 +266,26 @@ mod tests {
             let w = wrap_angle(i as f32 * 0.1);
             assert!(w > -PI && w <= PI, "{w}");
         }
+    }
+
+    #[test]
+    fn wrap_skipping_the_remainder_in_range_is_the_remainder_bit_for_bit() {
+        let reference = |a: f32| {
+            let mut r = (a + PI) % TAU;
+            if r < 0.0 {
+                r += TAU;
+            }
+            let r = r - PI;
+            if r <= -PI { r + TAU } else { r }
+        };
+        for i in -200_000..200_000 {
+            let a = i as f32 * 1.234_567e-4;
+            assert_eq!(wrap_angle(a).to_bits(), reference(a).to_bits(), "{a}");
+        }
+        for a in [PI, -PI, TAU, -TAU, PI + 1e-6, -PI - 1e-6, 1e9, -1e9, f32::MIN_POSITIVE] {
+            assert_eq!(wrap_angle(a).to_bits(), reference(a).to_bits(), "{a}");
+        }
+        assert!(wrap_angle(f32::NAN).is_nan());
     }
 
     #[test]

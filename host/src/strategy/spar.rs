@@ -87,72 +87,88 @@ fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
     (p - (a + ab * s)).length()
 }
 
-impl Spar<'_> {
-    fn others(&self) -> impl Iterator<Item = (Vec2, bool)> + '_ {
-        let ours = self.scene.ours.iter().filter(|r| r.id != self.me).map(|r| (r.position, true));
-        let placed = self.placed.iter().map(|p| (*p, true));
-        ours.chain(placed).chain(self.scene.theirs.iter().map(|o| (*o, false)))
+/// Most other robots SPAR weighs (both teams' and the places already given this tick): more
+/// than any league fields; beyond it the rest are left out.
+pub const MAX_OTHERS: usize = 40;
+
+/// Another robot as SPAR weighs it.
+#[derive(Debug, Clone, Copy)]
+struct Other {
+    at: Vec2,
+    /// w_T or w_O.
+    weight: f32,
+    /// Its distance from the ball, m.
+    from_ball: f32,
+}
+
+/// One solve's scene, gathered once: the other robots and the shot's triangle.
+struct Prepared<'s> {
+    spar: &'s Spar<'s>,
+    others: heapless::Vec<Other, MAX_OTHERS>,
+    /// Their goal's middle, m.
+    goal: Vec2,
+    /// The triangle's far corners (their posts), m.
+    posts: (Vec2, Vec2),
+    /// Constraint (a)'s and (b)'s distances, m.
+    keep_shot: f32,
+    keep_pass: f32,
+    /// The shot's triangle's bounding box widened by `keep_shot` and a millimetre, m.
+    shot_box: (Vec2, Vec2),
+}
+
+impl<'s> Spar<'s> {
+    fn prepare(&'s self) -> Prepared<'s> {
+        let (c, s) = (self.config, self.scene);
+        let ours = s.ours.iter().filter(|r| r.id != self.me).map(|r| (r.position, c.w_teammate));
+        let placed = self.placed.iter().map(|p| (*p, c.w_teammate));
+        let theirs = s.theirs.iter().map(|o| (*o, c.w_opponent));
+        let others = ours
+            .chain(placed)
+            .chain(theirs)
+            .map(|(at, weight)| Other { at, weight, from_ball: (at - s.ball).length() })
+            .take(MAX_OTHERS)
+            .collect();
+        let (hx, hg) = (s.field.half_length(), s.field.half_goal());
+        let keep_shot = s.robot.radius_m() + c.margin_m;
+        let (l, r) = (Vec2::new(hx, hg), Vec2::new(hx, -hg));
+        let widen = Vec2::splat(keep_shot + 1e-3);
+        Prepared {
+            spar: self,
+            others,
+            goal: Vec2::new(hx, 0.0),
+            posts: (l, r),
+            keep_shot,
+            keep_pass: s.robot.radius_m() + s.ball_radius_m + c.margin_m,
+            shot_box: (s.ball.min(l).min(r) - widen, s.ball.max(l).max(r) + widen),
+        }
     }
 
     /// The weighted single objective at `p` (larger is better).
     pub fn objective(&self, p: Vec2) -> f32 {
-        let c = self.config;
-        let range = c.repulsion_range_m;
-        let repulsion: f32 = self
-            .others()
-            .map(|(q, teammate)| {
-                (if teammate { c.w_teammate } else { c.w_opponent }) * (p - q).length().min(range)
-            })
-            .sum();
-        let goal = Vec2::new(self.scene.field.half_length(), 0.0);
-        repulsion - c.w_ball * (p - self.scene.ball).length() - c.w_goal * (p - goal).length()
+        self.prepare().objective(p)
     }
 
     /// Constraint (a): `p` is clear of the active teammate's shot, the triangle ball → their posts.
     pub fn clear_of_shot(&self, p: Vec2) -> bool {
-        let s = self.scene;
-        let (hx, hg) = (s.field.half_length(), s.field.half_goal());
-        let b = s.ball;
-        let keep = s.robot.radius_m() + self.config.margin_m;
-        let (l, r) = (Vec2::new(hx, hg), Vec2::new(hx, -hg));
-        let cross = |a: Vec2, c: Vec2, q: Vec2| (c - a).perp_dot(q - a);
-        // Inside the triangle (same side of all three edges), or within `keep` of its two long
-        // edges or of the line through its middle.
-        let inside = {
-            let (d1, d2, d3) = (cross(b, l, p), cross(l, r, p), cross(r, b, p));
-            (d1 >= 0.0 && d2 >= 0.0 && d3 >= 0.0) || (d1 <= 0.0 && d2 <= 0.0 && d3 <= 0.0)
-        };
-        !(inside
-            || distance_to_segment(p, b, l) < keep
-            || distance_to_segment(p, b, r) < keep
-            || distance_to_segment(p, b, Vec2::new(hx, 0.0)) < keep)
+        self.prepare().clear_of_shot(p)
     }
 
     /// Constraint (b): from the ball, `p` is not behind any other robot: the pass line ball → p
     /// passes clear of every robot nearer the ball than p.
     pub fn open_to_pass(&self, p: Vec2) -> bool {
-        let b = self.scene.ball;
-        let keep = self.scene.robot.radius_m() + self.scene.ball_radius_m + self.config.margin_m;
-        let d = (p - b).length();
-        self.others().all(|(q, _)| (q - b).length() >= d || distance_to_segment(q, b, p) >= keep)
-    }
-
-    /// On the field, in the attackers' region, clear of the walls.
-    fn in_region(&self, p: Vec2) -> bool {
-        let f = self.scene.field;
-        let (hx, hy) = (f.half_length() - self.config.wall_gap_m, f.half_width() - self.config.wall_gap_m);
-        p.x >= self.config.min_x * f.half_length() && p.x <= hx && p.y.abs() <= hy
+        self.prepare().open_to_pass(p)
     }
 
     /// Whether `p` meets both constraints and the region.
     pub fn feasible(&self, p: Vec2) -> bool {
-        self.in_region(p) && self.clear_of_shot(p) && self.open_to_pass(p)
+        self.prepare().feasible(p)
     }
 
     /// SPAR's place for the robot: the best feasible point of the grid, refined; `previous` is
     /// kept while it is feasible and within the keep margin of the best. `None` when no point of
     /// the grid is feasible.
     pub fn solve(&self, previous: Option<Vec2>) -> Option<Vec2> {
+        let at = self.prepare();
         let c = self.config;
         let f = self.scene.field;
         let (x0, x1) = (c.min_x * f.half_length(), f.half_length() - c.wall_gap_m);
@@ -163,10 +179,10 @@ impl Spar<'_> {
         for i in 0..=nx {
             for j in 0..=ny {
                 let p = Vec2::new(x0 + i as f32 * c.grid_m, -hy + j as f32 * c.grid_m);
-                if !self.feasible(p) {
+                if !at.feasible(p) {
                     continue;
                 }
-                let v = self.objective(p);
+                let v = at.objective(p);
                 if best.is_none_or(|(_, bv)| v > bv) {
                     best = Some((p, v));
                 }
@@ -177,8 +193,8 @@ impl Spar<'_> {
         for _ in 0..c.refinements {
             for d in [Vec2::X, -Vec2::X, Vec2::Y, -Vec2::Y] {
                 let q = p + d * step;
-                if self.feasible(q) {
-                    let w = self.objective(q);
+                if at.feasible(q) {
+                    let w = at.objective(q);
                     if w > v {
                         (p, v) = (q, w);
                     }
@@ -187,9 +203,57 @@ impl Spar<'_> {
             step /= 2.0;
         }
         match previous {
-            Some(q) if self.feasible(q) && self.objective(q) + c.keep_margin >= v => Some(q),
+            Some(q) if at.feasible(q) && at.objective(q) + c.keep_margin >= v => Some(q),
             _ => Some(p),
         }
+    }
+}
+
+impl Prepared<'_> {
+    fn objective(&self, p: Vec2) -> f32 {
+        let c = self.spar.config;
+        let range = c.repulsion_range_m;
+        let repulsion: f32 = self.others.iter().map(|o| o.weight * (p - o.at).length().min(range)).sum();
+        repulsion - c.w_ball * (p - self.spar.scene.ball).length() - c.w_goal * (p - self.goal).length()
+    }
+
+    fn clear_of_shot(&self, p: Vec2) -> bool {
+        let b = self.spar.scene.ball;
+        let (l, r) = self.posts;
+        let keep = self.keep_shot;
+        // Far outside the triangle's box (by more than rounding could ever decide), clear.
+        let (lo, hi) = self.shot_box;
+        if p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y {
+            return true;
+        }
+        let cross = |a: Vec2, c: Vec2, q: Vec2| (c - a).perp_dot(q - a);
+        // Inside the triangle (same side of all three edges), or within `keep` of its two long
+        // edges or of the line through its middle.
+        let inside = {
+            let (d1, d2, d3) = (cross(b, l, p), cross(l, r, p), cross(r, b, p));
+            (d1 >= 0.0 && d2 >= 0.0 && d3 >= 0.0) || (d1 <= 0.0 && d2 <= 0.0 && d3 <= 0.0)
+        };
+        !(inside
+            || distance_to_segment(p, b, l) < keep
+            || distance_to_segment(p, b, r) < keep
+            || distance_to_segment(p, b, self.goal) < keep)
+    }
+
+    fn open_to_pass(&self, p: Vec2) -> bool {
+        let b = self.spar.scene.ball;
+        let d = (p - b).length();
+        self.others.iter().all(|o| o.from_ball >= d || distance_to_segment(o.at, b, p) >= self.keep_pass)
+    }
+
+    /// On the field, in the attackers' region, clear of the walls.
+    fn in_region(&self, p: Vec2) -> bool {
+        let (c, f) = (self.spar.config, self.spar.scene.field);
+        let (hx, hy) = (f.half_length() - c.wall_gap_m, f.half_width() - c.wall_gap_m);
+        p.x >= c.min_x * f.half_length() && p.x <= hx && p.y.abs() <= hy
+    }
+
+    fn feasible(&self, p: Vec2) -> bool {
+        self.in_region(p) && self.clear_of_shot(p) && self.open_to_pass(p)
     }
 }
 
