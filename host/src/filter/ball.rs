@@ -435,6 +435,11 @@ pub fn rebound(
 ) -> Option<Rebound> {
     let r = c.radius_m;
     let (hl, hw, hg, depth) = (field.half_length(), field.half_width(), field.half_goal(), field.goal_depth);
+    // Inside the walls' lines, nothing below can be met (each wall, goal side and post needs
+    // the centre past one of them): the common case, answered at once.
+    if p.x.abs() <= hl - r && p.y.abs() <= hw - r {
+        return None;
+    }
     let (sx, sy) = (if p.x >= 0.0 { 1.0 } else { -1.0 }, if p.y >= 0.0 { 1.0 } else { -1.0 });
     // (time back to the crossing, inward normal, line offset, a post)
     let mut best: Option<(f32, Vec2, f32, bool)> = None;
