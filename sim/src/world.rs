@@ -421,7 +421,11 @@ impl Sim {
             ball.set_linvel(v, true);
         }
         self.apply_rolling_friction(dt);
-        let hooks = SpeculativeWallFriction { ball: self.ball_collider, walls: &self.speculative_walls };
+        let hooks = SpeculativeWallFriction {
+            ball: self.ball_collider,
+            walls: &self.speculative_walls,
+            dt: self.world.integration_parameters.dt,
+        };
         self.world.step_with_events(&hooks, &());
         self.apply_wall_friction();
         self.steps += 1;
@@ -683,6 +687,32 @@ impl Sim {
 struct SpeculativeWallFriction<'a> {
     ball: ColliderHandle,
     walls: &'a std::sync::Mutex<Vec<ColliderHandle>>,
+    /// The step, s.
+    dt: f32,
+}
+
+/// A ball this near a wall along its way through a step keeps its speculative contacts with
+/// it (the solver's impulses from robots in the same step can take it a little further), m.
+const SWEEP_MARGIN_M: f32 = 0.0005;
+
+impl SpeculativeWallFriction<'_> {
+    /// Whether the ball, on its way through this step at its velocity, comes within
+    /// [`SWEEP_MARGIN_M`] of the wall `wall`. A speculative contact is linearised along the
+    /// normal it had at the step's start, so a ball passing a corner (a post) tangentially was
+    /// stopped and bounced by one it never reached: 3 mm off a post at 3.7 m/s, it left at
+    /// 2.4 m/s the other way (`a_ball_passing_a_post_is_not_bounced_by_it` in
+    /// `tests/contacts.rs`).
+    fn reaches(&self, context: &ContactModificationContext, wall: ColliderHandle) -> bool {
+        let (Some(ball), Some(wall)) = (context.colliders.get(self.ball), context.colliders.get(wall)) else {
+            return true;
+        };
+        let Some(body) = ball.parent().and_then(|h| context.bodies.get(h)) else { return true };
+        let Some(disc) = ball.shape().as_ball() else { return true };
+        let p = body.translation();
+        let way = Capsule::new(p, p + body.linvel() * self.dt, disc.radius);
+        rapier2d::parry::query::distance(&Pose::IDENTITY, &way, wall.position(), wall.shape())
+            .map_or(true, |d| d.distance <= SWEEP_MARGIN_M)
+    }
 }
 
 impl PhysicsHooks for SpeculativeWallFriction<'_> {
@@ -692,10 +722,18 @@ impl PhysicsHooks for SpeculativeWallFriction<'_> {
             (Some(_), None) if context.collider1 == self.ball => context.collider2,
             _ => return,
         };
-        if let ModifiableContacts::Rigid(m) = &mut context.contacts
-            && !m.solver_contacts.is_empty()
-            && m.solver_contacts.iter().all(|c| c.dist > 0.0)
-        {
+        let speculative = matches!(&context.contacts, ModifiableContacts::Rigid(m)
+            if !m.solver_contacts.is_empty() && m.solver_contacts.iter().all(|c| c.dist > 0.0));
+        if !speculative {
+            return;
+        }
+        let reaches = self.reaches(context, wall);
+        if let ModifiableContacts::Rigid(m) = &mut context.contacts {
+            if !reaches {
+                // It does not reach the wall this step: no contact at all.
+                m.solver_contacts.clear();
+                return;
+            }
             *m.friction = 0.0;
             self.walls.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(wall);
         }

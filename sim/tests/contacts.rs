@@ -134,6 +134,35 @@ fn robots_that_collide_are_reported_with_the_impulse() {
 }
 
 #[test]
+fn a_ball_passing_a_post_is_not_bounced_by_it() {
+    // Balls across each goal mouth along the end wall, 1–8 mm clear of the post's corner, at
+    // 1–4 m/s: none touches it, and none is turned (a speculative contact is linearised along
+    // its normal at the step's start, and at a corner the ball passing tangentially was stopped
+    // and bounced by it: 3 mm clear at 3.7 m/s, it left at 2.4 m/s the other way).
+    let c = config();
+    let (hl, hg, r) = (c.field.half_length(), c.field.half_goal(), c.ball.radius);
+    for clear in [0.001f32, 0.003, 0.008] {
+        for speed in [1.0f32, 2.5, 4.0] {
+            for (sx, sy) in [(-1.0f32, 1.0f32), (1.0, -1.0)] {
+                let x = sx * (hl - r - clear);
+                let setup =
+                    Setup { ball_xy: (x, -sy * 0.05), ball_velocity: (0.0, sy * speed), robots: vec![] };
+                let mut sim = Sim::new(c, &setup);
+                while sim.ball().y * sy < hg + 0.1 {
+                    let before = sim.ball();
+                    sim.step();
+                    let b = sim.ball();
+                    assert!(
+                        b.vx.abs() < 1e-3 && b.vy * sy > 0.0 && (b.vy - before.vy).abs() < 0.05,
+                        "{clear} m clear at {speed} m/s ({sx}, {sy}): turned, {before:?} -> {b:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn the_end_wall_is_smooth_up_to_the_post() {
     // Balls along the end wall towards the post, beside the mouth, at 20–70° to the wall: each
     // bounces off the face as off any wall (the normal speed turned at the restitution, the

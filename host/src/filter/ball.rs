@@ -47,6 +47,18 @@ pub struct BallFilterConfig {
     /// in every direction (a corner's normal depends on the contact to the millimetre, and
     /// the simulator's speculative contacts take it a step early; dimensionless).
     pub post_bounce_sigma: f32,
+    /// A frame taken after the filter's path passed within this of a post (or met one) is
+    /// weighed against the other ways past it (passing it, meeting it, leaving it at the angles
+    /// of [`BallFilterConfig::post_turns_deg`]): the nearest to the frame is kept, m (negative:
+    /// off; 0: only a post met).
+    pub post_doubt_m: f32,
+    /// The turns of a post's contact normal weighed, either way, degrees.
+    pub post_turns_deg: [f32; 2],
+    /// The ways past a post are weighed against this many frames (a count).
+    pub post_doubt_frames: u32,
+    /// Another way past a post becomes the estimate when its squared misses of the frames so
+    /// far are smaller than the estimate's by this many measurement variances (dimensionless).
+    pub post_switch_chi2: f32,
     /// Ball radius, m.
     pub radius_m: f32,
     /// Below this speed the ball is at rest: its velocity is zero, in the filter and in the
@@ -79,6 +91,10 @@ impl Default for BallFilterConfig {
             wall_friction: 0.15,
             bounce_sigma: 0.1,
             post_bounce_sigma: 0.5,
+            post_doubt_m: 0.005,
+            post_turns_deg: [15.0, 30.0],
+            post_doubt_frames: 3,
+            post_switch_chi2: 9.0,
             radius_m: BallModel::GOLF.radius_m,
             rest_speed_m_s: 1e-3,
             still_speed_m_s: 0.05,
@@ -117,6 +133,29 @@ pub struct BallFilter {
     numeric_resets: u64,
     /// The outliers since the last accepted detection: (time s, position m).
     pending: heapless::Vec<(f64, Vec2), MAX_PENDING>,
+    /// The other ways the ball may have left a post the estimate passed by (state and spin),
+    /// carried with it and weighed against each frame until
+    /// [`BallFilterConfig::post_doubt_frames`] have been.
+    doubts: heapless::Vec<Way, MAX_DOUBTS>,
+    /// Frames weighed since the doubts were raised.
+    doubt_frames: u32,
+    /// The way past the post the estimate stands for (the model's, unless a doubt won).
+    rule: PostRule,
+    /// The estimate's squared misses of the frames since the doubts were raised, m².
+    misses_m2: f32,
+}
+
+/// Most ways past a post weighed at once (passing or meeting it, and two turns either way).
+const MAX_DOUBTS: usize = 6;
+
+/// One way past a post the filter weighs: its state and spin, the way it stands for (which it
+/// keeps to in the next steps), and its squared misses of the frames so far (m²).
+#[derive(Debug, Clone, Copy)]
+struct Way {
+    kf: ConstantVelocity,
+    spin: f32,
+    rule: PostRule,
+    misses_m2: f32,
 }
 
 /// Most outliers in a row the filter remembers to decide on a restart.
@@ -140,6 +179,10 @@ impl BallFilter {
             rejected: 0,
             numeric_resets: 0,
             pending: heapless::Vec::new(),
+            doubts: heapless::Vec::new(),
+            doubt_frames: 0,
+            rule: PostRule::Model,
+            misses_m2: 0.0,
         }
     }
 
@@ -205,10 +248,61 @@ impl BallFilter {
         let dt = (t_s - self.t) as f32;
         if dt > 0.0 {
             let still = kf.velocity().length() <= c.still_speed_m_s;
-            let (mut still_kf, mut still_spin) = (*kf, self.spin);
-            advance(&c, &self.field, kf, &mut self.spin, dt, c.process_accel_sigma);
+            let prior = (*kf, self.spin);
+            let (mut still_kf, mut still_spin) = prior;
+            let near = advance(&c, &self.field, kf, &mut self.spin, dt, c.process_accel_sigma, self.rule);
+            for w in &mut self.doubts {
+                advance(&c, &self.field, &mut w.kf, &mut w.spin, dt, c.process_accel_sigma, w.rule);
+            }
+            if near < c.post_doubt_m && self.doubts.is_empty() && !still {
+                // By a post: the other ways the ball could have left it, weighed against this
+                // frame and the next few.
+                for rule in post_hypotheses(&c, near) {
+                    let (mut k, mut sp) = prior;
+                    advance(&c, &self.field, &mut k, &mut sp, dt, c.process_accel_sigma, rule);
+                    let _ = self.doubts.push(Way { kf: k, spin: sp, rule, misses_m2: 0.0 });
+                }
+                (self.doubt_frames, self.misses_m2) = (0, 0.0);
+            }
+            if let Some(z) = z
+                && !self.doubts.is_empty()
+            {
+                // The way that has missed the frames least so far becomes the estimate, when the
+                // frames tell it from the estimate's by a margin (one noisy frame does not).
+                let miss2 = |k: &ConstantVelocity| (k.position() - z).length_squared();
+                self.misses_m2 += miss2(kf);
+                for w in &mut self.doubts {
+                    w.misses_m2 += miss2(&w.kf);
+                }
+                let best =
+                    self.doubts.iter().enumerate().min_by(|a, b| a.1.misses_m2.total_cmp(&b.1.misses_m2));
+                let margin = c.post_switch_chi2 * c.measurement_sigma_m * c.measurement_sigma_m;
+                if let Some((i, w)) = best
+                    && w.misses_m2 + margin < self.misses_m2
+                {
+                    let main = Way { kf: *kf, spin: self.spin, rule: self.rule, misses_m2: self.misses_m2 };
+                    let w = self.doubts[i];
+                    (*kf, self.spin, self.rule, self.misses_m2) = (w.kf, w.spin, w.rule, w.misses_m2);
+                    self.doubts[i] = main;
+                }
+                let (sigma, gate) = (c.measurement_sigma_m, c.gate);
+                self.doubts.retain_mut(|w| w.kf.correct(z, sigma, gate));
+                self.doubt_frames += 1;
+                if self.doubt_frames >= c.post_doubt_frames || self.doubts.is_empty() {
+                    self.doubts.clear();
+                    self.rule = PostRule::Model;
+                }
+            }
             if still {
-                advance(&c, &self.field, &mut still_kf, &mut still_spin, dt, c.still_accel_sigma);
+                advance(
+                    &c,
+                    &self.field,
+                    &mut still_kf,
+                    &mut still_spin,
+                    dt,
+                    c.still_accel_sigma,
+                    PostRule::Model,
+                );
                 // A still ball's model, unless the detection says the ball moves.
                 if z.is_none_or(|z| still_kf.distance2(z, c.measurement_sigma_m) <= c.still_gate) {
                     (*kf, self.spin) = (still_kf, still_spin);
@@ -271,6 +365,8 @@ impl BallFilter {
         self.last_seen_s = t_s;
         self.outliers = 0;
         self.pending.clear();
+        self.doubts.clear();
+        self.rule = PostRule::Model;
     }
 
     /// The predicted state at `t_s` (at or after the estimate's time): rolling friction and
@@ -309,11 +405,26 @@ impl BallFilter {
     }
 }
 
+/// The other ways past a post for a ball whose modelled path came `near` m beyond touching it
+/// (negative: it met it): passing it, or meeting it, with the contact normal turned by each of
+/// [`BallFilterConfig::post_turns_deg`] either way.
+fn post_hypotheses(c: &BallFilterConfig, near: f32) -> impl Iterator<Item = PostRule> + '_ {
+    let reach = near.max(0.0) + 1e-4;
+    let missed = (near < 0.0).then_some(PostRule::Missed);
+    let turns = c.post_turns_deg.iter().flat_map(|d| [d.to_radians(), -d.to_radians()]);
+    missed
+        .into_iter()
+        .chain((near >= 0.0).then_some(PostRule::Met { reach, turn: 0.0 }))
+        .chain(turns.map(move |turn| PostRule::Met { reach, turn }))
+}
+
 /// Carries the filter's state `kf` (and the spin the bounces give it) `dt` s on with the
 /// unmodelled acceleration `accel_sigma` (m/s²): in steps of at most a ball radius of travel,
 /// so that no wall or post is passed through unseen; rolling friction as a known input (it
 /// slows the speed by a·h, never past zero; a ball slower than the rest speed stops); and the
 /// walls in the process model (a state carried past one bounces; a corner is two walls).
+/// Returns how near the ball's centre came to a post: its distance beyond touching one (m;
+/// negative when it met one; infinite when it was nowhere near).
 fn advance(
     c: &BallFilterConfig,
     field: &FieldGeometry,
@@ -321,25 +432,39 @@ fn advance(
     spin: &mut f32,
     dt: f32,
     accel_sigma: f32,
-) {
+    rule: PostRule,
+) -> f32 {
     let steps = (kf.velocity().length() * dt / c.radius_m).ceil().clamp(1.0, MAX_SUBSTEPS);
     let h = dt / steps;
+    let mut nearest = f32::INFINITY;
     for _ in 0..steps as u32 {
         let v = kf.velocity();
         let speed = v.length();
         let dv =
             if speed > c.rest_speed_m_s { -v / speed * (c.rolling_deceleration * h).min(speed) } else { -v };
+        let p0 = kf.position();
         kf.predict(h, accel_sigma, dv);
+        let p = kf.position();
+        if p.x.abs() > field.half_length() - c.radius_m - c.post_doubt_m - speed * h {
+            // The nearest approach to the nearest post along this step.
+            let post = Vec2::new(field.half_length().copysign(p.x), field.half_goal().copysign(p.y));
+            let (d, m) = (p - p0, post - p0);
+            let s =
+                if d.length_squared() > 0.0 { (m.dot(d) / d.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+            nearest = nearest.min((p0 + d * s - post).length() - c.radius_m);
+        }
         for _ in 0..2 {
-            let Some(b) = rebound(c, field, kf.position(), kf.velocity(), *spin, h) else { break };
+            let Some(b) = rebound_by(c, field, kf.position(), kf.velocity(), *spin, h, rule) else { break };
             let along = b.normal.perp_dot(kf.velocity()).abs();
             kf.reflect(b.normal, b.at, b.restitution, b.along_dv, c.bounce_sigma * along);
             if b.post {
                 kf.add_velocity_variance((c.post_bounce_sigma * kf.velocity().length()).powi(2));
+                nearest = nearest.min(-f32::EPSILON);
             }
             *spin = b.spin;
         }
     }
+    nearest
 }
 
 /// A predicted ball trajectory, sampled at a fixed step.
@@ -433,13 +558,50 @@ pub fn rebound(
     spin: f32,
     step_s: f32,
 ) -> Option<Rebound> {
-    let r = c.radius_m;
+    rebound_by(c, field, p, v, spin, step_s, PostRule::Model)
+}
+
+/// How a step meets a post: as [`rebound`] models it, or as one of the other ways a ball can
+/// leave a corner that [`BallFilter::update`] weighs against the frame (a corner's normal
+/// depends on the contact to the millimetre: a ball can pass a post the model has it meet, or
+/// meet one the model has it pass, or leave it at another angle).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum PostRule {
+    /// As modelled.
+    Model,
+    /// Not met: the ball goes on past it.
+    Missed,
+    /// Met from `reach` m further off than the ball's radius, the normal turned by `turn` rad.
+    Met {
+        /// Extra reach, m.
+        reach: f32,
+        /// Turn of the contact normal, rad.
+        turn: f32,
+    },
+}
+
+fn rebound_by(
+    c: &BallFilterConfig,
+    field: &FieldGeometry,
+    p: Vec2,
+    v: Vec2,
+    spin: f32,
+    step_s: f32,
+    rule: PostRule,
+) -> Option<Rebound> {
+    let (reach, turn) = match rule {
+        PostRule::Met { reach, turn } => (reach, turn),
+        _ => (0.0, 0.0),
+    };
+    let r = c.radius_m + reach;
     let (hl, hw, hg, depth) = (field.half_length(), field.half_width(), field.half_goal(), field.goal_depth);
     // Inside the walls' lines, nothing below can be met (each wall, goal side and post needs
     // the centre past one of them): the common case, answered at once.
     if p.x.abs() <= hl - r && p.y.abs() <= hw - r {
         return None;
     }
+    let r_post = r;
+    let r = c.radius_m;
     let (sx, sy) = (if p.x >= 0.0 { 1.0 } else { -1.0 }, if p.y >= 0.0 { 1.0 } else { -1.0 });
     // (time back to the crossing, inward normal, line offset, a post)
     let mut best: Option<(f32, Vec2, f32, bool)> = None;
@@ -462,9 +624,12 @@ pub fn rebound(
         }
     }
     if let Some(t) = back(p.y, v.y, hg - r) {
-        // A goal's side, behind the goal line (the centre too).
+        // A goal's side, behind the goal line (the centre too), met from inside the goal (a
+        // centre beyond the side's face is not in that goal: a ball in the field's corner,
+        // moving slowly up the end wall, was thrown across the goal's side by a crossing its
+        // straight way back made, 1.3 s before, behind the goal line).
         let x = (p.x - v.x * t).abs();
-        if p.x.abs() > hl - r && x >= hl && x <= hl + depth {
+        if p.x.abs() > hl - r && p.y.abs() < hg && x >= hl && x <= hl + depth {
             consider(t, Vec2::new(0.0, -sy), -(hg - r), false);
         }
     }
@@ -480,13 +645,20 @@ pub fn rebound(
     // the wall is nearer than the corner).
     let post = Vec2::new(sx * hl, sy * hg);
     let m = p - post;
-    if m.length_squared() < r * r && (m.dot(v) < 0.0 || v.length() * step_s > r - m.length()) {
+    let rp = r_post;
+    if rule != PostRule::Missed
+        && m.length_squared() < rp * rp
+        && (m.dot(v) < 0.0 || v.length() * step_s > rp - m.length())
+    {
         let (mv, vv) = (m.dot(v), v.length_squared());
-        let t = (mv + (mv * mv + vv * (r * r - m.length_squared())).sqrt()) / vv;
+        let t = (mv + (mv * mv + vv * (rp * rp - m.length_squared())).sqrt()) / vv;
         let contact = m - v * t;
-        if contact.x * sx < 0.0 && contact.y * sy < 0.0 {
+        // (A post met from further off is a doubt about a ball that passed it, from the end
+        // wall's side too.)
+        if contact.x * sx < 0.0 && (contact.y * sy < 0.0 || reach > 0.0) {
             let n = contact.normalize_or(-v.normalize_or(Vec2::X));
-            consider(t, n, n.dot(post) + r, true);
+            let n = if turn == 0.0 { n } else { Vec2::from_angle(turn).rotate(n) };
+            consider(t, n, n.dot(post) + rp, true);
         }
     }
     let (_, normal, at, post) = best?;
@@ -761,6 +933,66 @@ mod tests {
         assert_eq!(s.velocity.length(), 0.0, "the case: a length that underflows");
         let later = roll(&c, &field, s, 0.5);
         assert_eq!((later.position, later.velocity), (s.position, Vec2::ZERO));
+    }
+
+    #[test]
+    fn a_ball_thrown_off_a_post_the_model_has_it_pass_is_followed_at_once() {
+        // Along the end wall towards the post, 1.5 mm further out than touching the post's
+        // corner: the model passes it, into the goal mouth. The true ball meets the corner
+        // (a millimetre decides it) and leaves it at an angle; the frames say so.
+        let field = FieldGeometry::ROBOCUP99;
+        let (hl, hg) = (field.half_length(), field.half_goal());
+        let run = |c: BallFilterConfig| {
+            let r = c.radius_m;
+            let (x, v0) = (-(hl - r) + 0.0015, Vec2::new(0.0, -1.8));
+            let hit_s = f64::from((0.55 - hg) / 1.8);
+            let at_hit = Vec2::new(x, hg);
+            // Its normal 20° from the end wall's (the model's contact normal there is 5° off
+            // it): the restitution's share of the normal speed kept.
+            let after = Vec2::new(0.9, -1.45);
+            let truth = |t: f64| {
+                if t < hit_s {
+                    Vec2::new(x, 0.55) + v0 * t as f32
+                } else {
+                    at_hit + after * (t - hit_s) as f32
+                }
+            };
+            let mut f = BallFilter::new(c, field);
+            let mut worst = 0.0f32;
+            for i in 0..30 {
+                let t = f64::from(i) / 60.0;
+                f.update(t, Some(truth(t)));
+                let e = f.estimate().expect("seen");
+                if t > hit_s {
+                    worst = worst.max((e.position - truth(e.t)).length());
+                }
+            }
+            (worst, f.rejected())
+        };
+        let (worst, rejected) = run(BallFilterConfig::default());
+        assert!(worst < 0.015 && rejected == 0, "off by {worst} m, {rejected} frames rejected");
+        // Without the ways past a post weighed, the estimate runs into the goal mouth and the
+        // frames that show the bounce are rejected.
+        let (worst, rejected) = run(BallFilterConfig { post_doubt_m: -1.0, ..BallFilterConfig::default() });
+        assert!(worst > 0.03 && rejected > 0, "off by {worst} m, {rejected} frames rejected");
+    }
+
+    #[test]
+    fn a_ball_in_the_corner_is_not_thrown_across_a_goals_side() {
+        // Moving slowly up the end wall in the field's corner, a hair past the end wall's line:
+        // its straight way back crossed a goal's side line behind the goal line 1.3 s before,
+        // which is no bounce (it was thrown 0.8 m, to the goal mouth).
+        let c = BallFilterConfig::default();
+        let field = FieldGeometry::ROBOCUP99;
+        let s = BallState {
+            position: Vec2::new(-(field.half_length() - c.radius_m) - 0.0005, 0.7172),
+            velocity: Vec2::new(0.069, 0.369),
+            spin: 0.0,
+            t: 0.0,
+        };
+        let next = roll(&c, &field, s, 0.005);
+        assert!((next.position - s.position).length() < 0.01, "{next:?}");
+        assert!(next.velocity.y > 0.3, "{next:?}");
     }
 
     #[test]
