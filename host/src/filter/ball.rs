@@ -59,6 +59,14 @@ pub struct BallFilterConfig {
     /// Another way past a post becomes the estimate when its squared misses of the frames so
     /// far are smaller than the estimate's by this many measurement variances (dimensionless).
     pub post_switch_chi2: f32,
+    /// A detection rejected this long or more after the path passed a post (within
+    /// [`BallFilterConfig::post_doubt_m`]), and at most
+    /// [`BallFilterConfig::post_restart_within_s`], restarts the filter at once, at the speed
+    /// from the place it passed the post to the detection, when it is no farther than the speed
+    /// coming in allows; s (sooner, the speed is too uncertain).
+    pub post_restart_after_s: f64,
+    /// See [`BallFilterConfig::post_restart_after_s`], s.
+    pub post_restart_within_s: f64,
     /// Ball radius, m.
     pub radius_m: f32,
     /// Below this speed the ball is at rest: its velocity is zero, in the filter and in the
@@ -95,6 +103,8 @@ impl Default for BallFilterConfig {
             post_turns_deg: [15.0, 30.0],
             post_doubt_frames: 3,
             post_switch_chi2: 9.0,
+            post_restart_after_s: 0.008,
+            post_restart_within_s: 0.06,
             radius_m: BallModel::GOLF.radius_m,
             rest_speed_m_s: 1e-3,
             still_speed_m_s: 0.05,
@@ -143,6 +153,9 @@ pub struct BallFilter {
     rule: PostRule,
     /// The estimate's squared misses of the frames since the doubts were raised, m².
     misses_m2: f32,
+    /// The last time its path passed a post within the doubts' reach: when (s), the centre
+    /// there (m), and its speed coming in (m/s).
+    post_pass: Option<(f64, Vec2, f32)>,
 }
 
 /// Most ways past a post weighed at once (passing or meeting it, and two turns either way).
@@ -183,6 +196,7 @@ impl BallFilter {
             doubt_frames: 0,
             rule: PostRule::Model,
             misses_m2: 0.0,
+            post_pass: None,
         }
     }
 
@@ -254,10 +268,13 @@ impl BallFilter {
             for w in &mut self.doubts {
                 advance(&c, &self.field, &mut w.kf, &mut w.spin, dt, c.process_accel_sigma, w.rule);
             }
-            if near < c.post_doubt_m && self.doubts.is_empty() && !still {
+            if near.gap_m < c.post_doubt_m && !still {
+                self.post_pass = Some((self.t + f64::from(near.after_s), near.at, near.speed_m_s));
+            }
+            if near.gap_m < c.post_doubt_m && self.doubts.is_empty() && !still {
                 // By a post: the other ways the ball could have left it, weighed against this
                 // frame and the next few.
-                for rule in post_hypotheses(&c, near) {
+                for rule in post_hypotheses(&c, near.gap_m) {
                     let (mut k, mut sp) = prior;
                     advance(&c, &self.field, &mut k, &mut sp, dt, c.process_accel_sigma, rule);
                     let _ = self.doubts.push(Way { kf: k, spin: sp, rule, misses_m2: 0.0 });
@@ -324,6 +341,19 @@ impl BallFilter {
         self.check_finite();
         self.rejected += 1;
         self.outliers += 1;
+        if let Some((tc, pc, speed)) = self.post_pass
+            && t_s - tc >= c.post_restart_after_s
+            && t_s - tc <= c.post_restart_within_s
+        {
+            // Just past a post, the ball went where no way weighed took it: off the post, it
+            // left the place it passed it at no more than the speed it came in at. Started
+            // again from there at once, not after the outliers a restart otherwise wants.
+            let dt = (t_s - tc) as f32;
+            if (z - pc).length() <= speed * dt + 4.0 * c.measurement_sigma_m {
+                self.restart_moving(t_s, z, (z - pc) / dt);
+                return;
+            }
+        }
         // The outliers in a row, the latest last (a full list drops its oldest).
         if self.pending.is_full() {
             self.pending.remove(0);
@@ -367,6 +397,7 @@ impl BallFilter {
         self.pending.clear();
         self.doubts.clear();
         self.rule = PostRule::Model;
+        self.post_pass = None;
     }
 
     /// The predicted state at `t_s` (at or after the estimate's time): rolling friction and
@@ -423,8 +454,21 @@ fn post_hypotheses(c: &BallFilterConfig, near: f32) -> impl Iterator<Item = Post
 /// so that no wall or post is passed through unseen; rolling friction as a known input (it
 /// slows the speed by a·h, never past zero; a ball slower than the rest speed stops); and the
 /// walls in the process model (a state carried past one bounces; a corner is two walls).
-/// Returns how near the ball's centre came to a post: its distance beyond touching one (m;
-/// negative when it met one; infinite when it was nowhere near).
+/// How near a step's path came to a post (see [`advance`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PostPass {
+    /// The centre's distance beyond touching the post, m (negative: it met it; infinite: it
+    /// was nowhere near one).
+    gap_m: f32,
+    /// The centre there, m.
+    at: Vec2,
+    /// When, s after the step's start.
+    after_s: f32,
+    /// The speed coming in, m/s.
+    speed_m_s: f32,
+}
+
+/// Returns how near the ball's centre came to a post on the way.
 fn advance(
     c: &BallFilterConfig,
     field: &FieldGeometry,
@@ -433,11 +477,11 @@ fn advance(
     dt: f32,
     accel_sigma: f32,
     rule: PostRule,
-) -> f32 {
+) -> PostPass {
     let steps = (kf.velocity().length() * dt / c.radius_m).ceil().clamp(1.0, MAX_SUBSTEPS);
     let h = dt / steps;
-    let mut nearest = f32::INFINITY;
-    for _ in 0..steps as u32 {
+    let mut nearest = PostPass { gap_m: f32::INFINITY, at: Vec2::ZERO, after_s: 0.0, speed_m_s: 0.0 };
+    for k in 0..steps as u32 {
         let v = kf.velocity();
         let speed = v.length();
         let dv =
@@ -451,7 +495,11 @@ fn advance(
             let (d, m) = (p - p0, post - p0);
             let s =
                 if d.length_squared() > 0.0 { (m.dot(d) / d.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
-            nearest = nearest.min((p0 + d * s - post).length() - c.radius_m);
+            let at = p0 + d * s;
+            let gap_m = (at - post).length() - c.radius_m;
+            if gap_m < nearest.gap_m {
+                nearest = PostPass { gap_m, at, after_s: (k as f32 + s) * h, speed_m_s: speed };
+            }
         }
         for _ in 0..2 {
             let Some(b) = rebound_by(c, field, kf.position(), kf.velocity(), *spin, h, rule) else { break };
@@ -459,7 +507,7 @@ fn advance(
             kf.reflect(b.normal, b.at, b.restitution, b.along_dv, c.bounce_sigma * along);
             if b.post {
                 kf.add_velocity_variance((c.post_bounce_sigma * kf.velocity().length()).powi(2));
-                nearest = nearest.min(-f32::EPSILON);
+                nearest.gap_m = nearest.gap_m.min(-f32::EPSILON);
             }
             *spin = b.spin;
         }
@@ -935,46 +983,61 @@ mod tests {
         assert_eq!((later.position, later.velocity), (s.position, Vec2::ZERO));
     }
 
-    #[test]
-    fn a_ball_thrown_off_a_post_the_model_has_it_pass_is_followed_at_once() {
-        // Along the end wall towards the post, 1.5 mm further out than touching the post's
-        // corner: the model passes it, into the goal mouth. The true ball meets the corner
-        // (a millimetre decides it) and leaves it at an angle; the frames say so.
+    /// A ball along the end wall towards the post, 1.5 mm further out than touching the
+    /// post's corner (the model passes it, into the goal mouth), whose frames show it leaving
+    /// the corner at `after` (m/s), at 60 Hz: the worst error after the contact (m) and the
+    /// frames rejected.
+    fn past_a_post(c: BallFilterConfig, after: Vec2) -> (f32, u64) {
         let field = FieldGeometry::ROBOCUP99;
         let (hl, hg) = (field.half_length(), field.half_goal());
-        let run = |c: BallFilterConfig| {
-            let r = c.radius_m;
-            let (x, v0) = (-(hl - r) + 0.0015, Vec2::new(0.0, -1.8));
-            let hit_s = f64::from((0.55 - hg) / 1.8);
-            let at_hit = Vec2::new(x, hg);
-            // Its normal 20° from the end wall's (the model's contact normal there is 5° off
-            // it): the restitution's share of the normal speed kept.
-            let after = Vec2::new(0.9, -1.45);
-            let truth = |t: f64| {
-                if t < hit_s {
-                    Vec2::new(x, 0.55) + v0 * t as f32
-                } else {
-                    at_hit + after * (t - hit_s) as f32
-                }
-            };
-            let mut f = BallFilter::new(c, field);
-            let mut worst = 0.0f32;
-            for i in 0..30 {
-                let t = f64::from(i) / 60.0;
-                f.update(t, Some(truth(t)));
-                let e = f.estimate().expect("seen");
-                if t > hit_s {
-                    worst = worst.max((e.position - truth(e.t)).length());
-                }
-            }
-            (worst, f.rejected())
+        let (x, v0) = (-(hl - c.radius_m) + 0.0015, Vec2::new(0.0, -1.8));
+        let hit_s = f64::from((0.55 - hg) / 1.8);
+        let at_hit = Vec2::new(x, hg);
+        let truth = |t: f64| {
+            if t < hit_s { Vec2::new(x, 0.55) + v0 * t as f32 } else { at_hit + after * (t - hit_s) as f32 }
         };
-        let (worst, rejected) = run(BallFilterConfig::default());
+        let mut f = BallFilter::new(c, field);
+        let mut worst = 0.0f32;
+        for i in 0..30 {
+            let t = f64::from(i) / 60.0;
+            f.update(t, Some(truth(t)));
+            let e = f.estimate().expect("seen");
+            if t > hit_s {
+                worst = worst.max((e.position - truth(e.t)).length());
+            }
+        }
+        (worst, f.rejected())
+    }
+
+    #[test]
+    fn a_ball_thrown_off_a_post_the_model_has_it_pass_is_followed_at_once() {
+        // The true ball meets the corner (a millimetre decides it), its normal 20° from the end
+        // wall's (the model's contact normal there is 5° off it), and keeps the restitution's
+        // share of the normal speed: one of the ways the filter weighs.
+        let after = Vec2::new(0.9, -1.45);
+        let (worst, rejected) = past_a_post(BallFilterConfig::default(), after);
         assert!(worst < 0.015 && rejected == 0, "off by {worst} m, {rejected} frames rejected");
         // Without the ways past a post weighed, the estimate runs into the goal mouth and the
         // frames that show the bounce are rejected.
-        let (worst, rejected) = run(BallFilterConfig { post_doubt_m: -1.0, ..BallFilterConfig::default() });
+        let off = BallFilterConfig { post_doubt_m: -1.0, ..BallFilterConfig::default() };
+        let (worst, rejected) = past_a_post(off, after);
         assert!(worst > 0.03 && rejected > 0, "off by {worst} m, {rejected} frames rejected");
+    }
+
+    #[test]
+    fn a_ball_thrown_off_a_post_where_no_way_weighed_goes_restarts_at_the_first_frame_it_can() {
+        // Thrown back the way it came (no turn weighed takes it there): the first detection far
+        // enough after the post restarts the filter at the speed from the post to it, not the
+        // third outlier in a row.
+        // (The ways weighed are kept sure of their velocity, so that they reject the frames
+        // too: otherwise one of them, corrected by the frames, comes to follow them.)
+        let after = Vec2::new(0.4, 1.0);
+        let sure = BallFilterConfig { post_bounce_sigma: 0.02, ..BallFilterConfig::default() };
+        let (worst, rejected) = past_a_post(sure, after);
+        assert!(worst < 0.04 && rejected == 1, "off by {worst} m, {rejected} frames rejected");
+        let late = BallFilterConfig { post_restart_within_s: 0.0, ..sure };
+        let (worst, rejected) = past_a_post(late, after);
+        assert!(worst > 0.04 && rejected == 3, "off by {worst} m, {rejected} frames rejected");
     }
 
     #[test]
