@@ -696,8 +696,10 @@ struct SpeculativeWallFriction<'a> {
 const SWEEP_MARGIN_M: f32 = 0.0005;
 
 impl SpeculativeWallFriction<'_> {
-    /// Whether the ball, on its way through this step at its velocity, comes within
-    /// [`SWEEP_MARGIN_M`] of the wall `wall`. A speculative contact is linearised along the
+    /// Whether the ball's speculative contacts with the wall `wall` stay this step: it is within
+    /// [`SWEEP_MARGIN_M`] of it, or too slow to close the gap at its own speed (the contact then
+    /// acts only if a robot pushes it there), or its way through the step at its velocity comes
+    /// within [`SWEEP_MARGIN_M`] of the wall. A speculative contact is linearised along the
     /// normal it had at the step's start, so a ball passing a corner (a post) tangentially was
     /// stopped and bounced by one it never reached: 3 mm off a post at 3.7 m/s, it left at
     /// 2.4 m/s the other way (`a_ball_passing_a_post_is_not_bounced_by_it` in
@@ -708,10 +710,17 @@ impl SpeculativeWallFriction<'_> {
         };
         let Some(body) = ball.parent().and_then(|h| context.bodies.get(h)) else { return true };
         let Some(disc) = ball.shape().as_ball() else { return true };
-        let p = body.translation();
-        let way = Capsule::new(p, p + body.linvel() * self.dt, disc.radius);
-        rapier2d::parry::query::distance(&Pose::IDENTITY, &way, wall.position(), wall.shape())
-            .map_or(true, |d| d.distance <= SWEEP_MARGIN_M)
+        let (p, v) = (ball.position().translation, body.linvel());
+        let gap = |shape: &dyn Shape| {
+            rapier2d::parry::query::distance(&Pose::IDENTITY, shape, wall.position(), wall.shape())
+                .map_or(0.0, |d| d.distance)
+        };
+        // A ball that cannot close the gap at its own speed keeps them as rapier made them (a
+        // robot may push it there within the step, and rapier's contact then holds it off).
+        let now = gap(&Capsule::new(p, p, disc.radius));
+        now <= SWEEP_MARGIN_M
+            || v.length() * self.dt < now
+            || gap(&Capsule::new(p, p + v * self.dt, disc.radius)) <= SWEEP_MARGIN_M
     }
 }
 

@@ -268,10 +268,8 @@ impl BallFilter {
             for w in &mut self.doubts {
                 advance(&c, &self.field, &mut w.kf, &mut w.spin, dt, c.process_accel_sigma, w.rule);
             }
-            if near.gap_m < c.post_doubt_m && !still {
-                self.post_pass = Some((self.t + f64::from(near.after_s), near.at, near.speed_m_s));
-            }
             if near.gap_m < c.post_doubt_m && self.doubts.is_empty() && !still {
+                self.post_pass = Some((self.t + f64::from(near.after_s), near.at, near.speed_m_s));
                 // By a post: the other ways the ball could have left it, weighed against this
                 // frame and the next few.
                 for rule in post_hypotheses(&c, near.gap_m) {
@@ -305,12 +303,9 @@ impl BallFilter {
                 let (sigma, gate) = (c.measurement_sigma_m, c.gate);
                 self.doubts.retain_mut(|w| w.kf.correct(z, sigma, gate));
                 self.doubt_frames += 1;
-                if self.doubt_frames >= c.post_doubt_frames || self.doubts.is_empty() {
-                    self.doubts.clear();
-                    self.rule = PostRule::Model;
-                }
             }
-            if still {
+            // (Not while the ways past a post are weighed: it would undo the one that won.)
+            if still && self.doubts.is_empty() {
                 advance(
                     &c,
                     &self.field,
@@ -328,10 +323,22 @@ impl BallFilter {
             self.t = t_s;
         }
         let Some(z) = z else {
+            self.expire_doubts(t_s);
             self.check_finite();
             return;
         };
-        if kf.correct(z, c.measurement_sigma_m, c.gate) {
+        let mut accepted = kf.correct(z, c.measurement_sigma_m, c.gate);
+        if !accepted
+            && let Some(w) = self.doubts.iter().min_by(|a, b| a.misses_m2.total_cmp(&b.misses_m2)).copied()
+        {
+            // A way past the post took the frame that the estimate rejects: it becomes the
+            // estimate (it was corrected with the frame above).
+            (*kf, self.spin, self.rule, self.misses_m2) = (w.kf, w.spin, w.rule, w.misses_m2);
+            self.doubts.clear();
+            accepted = true;
+        }
+        self.expire_doubts(t_s);
+        if accepted {
             self.outliers = 0;
             self.pending.clear();
             self.last_seen_s = t_s;
@@ -350,7 +357,7 @@ impl BallFilter {
             // again from there at once, not after the outliers a restart otherwise wants.
             let dt = (t_s - tc) as f32;
             if (z - pc).length() <= speed * dt + 4.0 * c.measurement_sigma_m {
-                self.restart_moving(t_s, z, (z - pc) / dt);
+                self.restart_moving(t_s, z, ((z - pc) / dt).clamp_length_max(speed));
                 return;
             }
         }
@@ -381,6 +388,18 @@ impl BallFilter {
             let (dt, d) = ((w[1].0 - w[0].0) as f32, (w[1].1 - w[0].1).length());
             d <= c.max_ball_speed_m_s * dt + 4.0 * c.measurement_sigma_m
         })
+    }
+
+    /// Ends the weighing of the ways past a post after [`BallFilterConfig::post_doubt_frames`]
+    /// frames, [`BallFilterConfig::post_restart_within_s`] after the post, or when none is
+    /// left; the estimate's way is then the model's again.
+    fn expire_doubts(&mut self, t_s: f64) {
+        let c = &self.config;
+        let old = self.post_pass.is_none_or(|(tc, _, _)| t_s - tc > c.post_restart_within_s);
+        if self.doubts.is_empty() || self.doubt_frames >= c.post_doubt_frames || old {
+            self.doubts.clear();
+            self.rule = PostRule::Model;
+        }
     }
 
     fn restart(&mut self, t_s: f64, z: Vec2) {
@@ -449,11 +468,6 @@ fn post_hypotheses(c: &BallFilterConfig, near: f32) -> impl Iterator<Item = Post
         .chain(turns.map(move |turn| PostRule::Met { reach, turn }))
 }
 
-/// Carries the filter's state `kf` (and the spin the bounces give it) `dt` s on with the
-/// unmodelled acceleration `accel_sigma` (m/s²): in steps of at most a ball radius of travel,
-/// so that no wall or post is passed through unseen; rolling friction as a known input (it
-/// slows the speed by a·h, never past zero; a ball slower than the rest speed stops); and the
-/// walls in the process model (a state carried past one bounces; a corner is two walls).
 /// How near a step's path came to a post (see [`advance`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct PostPass {
@@ -468,7 +482,12 @@ struct PostPass {
     speed_m_s: f32,
 }
 
-/// Returns how near the ball's centre came to a post on the way.
+/// Carries the filter's state `kf` (and the spin the bounces give it) `dt` s on with the
+/// unmodelled acceleration `accel_sigma` (m/s²): in steps of at most a ball radius of travel,
+/// so that no wall or post is passed through unseen; rolling friction as a known input (it
+/// slows the speed by a·h, never past zero; a ball slower than the rest speed stops); and the
+/// walls in the process model (a state carried past one bounces; a corner is two walls).
+/// Posts are met as `rule` says. Returns how near the ball's centre came to a post on the way.
 fn advance(
     c: &BallFilterConfig,
     field: &FieldGeometry,
@@ -694,19 +713,35 @@ fn rebound_by(
     let post = Vec2::new(sx * hl, sy * hg);
     let m = p - post;
     let rp = r_post;
-    if rule != PostRule::Missed
-        && m.length_squared() < rp * rp
-        && (m.dot(v) < 0.0 || v.length() * step_s > rp - m.length())
-    {
-        let (mv, vv) = (m.dot(v), v.length_squared());
-        let t = (mv + (mv * mv + vv * (rp * rp - m.length_squared())).sqrt()) / vv;
+    let (mv, vv) = (m.dot(v), v.length_squared());
+    let disc = mv * mv + vv * (rp * rp - m.length_squared());
+    // As modelled, the centre is within the post's reach now (having come in within the step);
+    // a way met from further off, its path through the step came within it (a step is longer
+    // than that reach is wide, and may end past it).
+    let within = match rule {
+        PostRule::Missed => false,
+        PostRule::Model => {
+            m.length_squared() < rp * rp && (mv < 0.0 || v.length() * step_s > rp - m.length())
+        }
+        PostRule::Met { .. } => vv > 0.0 && disc >= 0.0 && (mv + disc.sqrt()) / vv <= step_s,
+    };
+    if within && vv > 0.0 {
+        // How long ago the centre came within reach, and where it was then.
+        let t = (mv + disc.max(0.0).sqrt()) / vv;
         let contact = m - v * t;
         // (A post met from further off is a doubt about a ball that passed it, from the end
         // wall's side too.)
-        if contact.x * sx < 0.0 && (contact.y * sy < 0.0 || reach > 0.0) {
+        if t >= 0.0 && contact.x * sx < 0.0 && (contact.y * sy < 0.0 || reach > 0.0) {
             let n = contact.normalize_or(-v.normalize_or(Vec2::X));
             let n = if turn == 0.0 { n } else { Vec2::from_angle(turn).rotate(n) };
-            consider(t, n, n.dot(post) + rp, true);
+            // A turned normal the ball does not move into is no way off the post. (The state is
+            // reflected about the line a radius off the post along the normal: for a turned one
+            // that fits the simulator's bounces, taken a step early by its speculative contacts,
+            // better than the line through the centre at the contact: seed 700243, 10 mm
+            // against 101.)
+            if n.dot(v) < 0.0 {
+                consider(t, n, n.dot(post) + rp, true);
+            }
         }
     }
     let (_, normal, at, post) = best?;
@@ -985,16 +1020,17 @@ mod tests {
 
     /// A ball along the end wall towards the post, 1.5 mm further out than touching the
     /// post's corner (the model passes it, into the goal mouth), whose frames show it leaving
-    /// the corner at `after` (m/s), at 60 Hz: the worst error after the contact (m) and the
-    /// frames rejected.
-    fn past_a_post(c: BallFilterConfig, after: Vec2) -> (f32, u64) {
+    /// the corner at `after` (m/s), at 60 Hz, meeting it `phase` of a frame after one: the
+    /// worst error after the contact (m) and the frames rejected.
+    fn past_a_post(c: BallFilterConfig, after: Vec2, phase: f32) -> (f32, u64) {
         let field = FieldGeometry::ROBOCUP99;
         let (hl, hg) = (field.half_length(), field.half_goal());
         let (x, v0) = (-(hl - c.radius_m) + 0.0015, Vec2::new(0.0, -1.8));
-        let hit_s = f64::from((0.55 - hg) / 1.8);
+        let start = 0.55 + 1.8 * phase / 60.0;
+        let hit_s = f64::from((start - hg) / 1.8);
         let at_hit = Vec2::new(x, hg);
         let truth = |t: f64| {
-            if t < hit_s { Vec2::new(x, 0.55) + v0 * t as f32 } else { at_hit + after * (t - hit_s) as f32 }
+            if t < hit_s { Vec2::new(x, start) + v0 * t as f32 } else { at_hit + after * (t - hit_s) as f32 }
         };
         let mut f = BallFilter::new(c, field);
         let mut worst = 0.0f32;
@@ -1014,14 +1050,17 @@ mod tests {
         // The true ball meets the corner (a millimetre decides it), its normal 20° from the end
         // wall's (the model's contact normal there is 5° off it), and keeps the restitution's
         // share of the normal speed: one of the ways the filter weighs.
+        // Wherever between two frames it meets the post.
         let after = Vec2::new(0.9, -1.45);
-        let (worst, rejected) = past_a_post(BallFilterConfig::default(), after);
-        assert!(worst < 0.015 && rejected == 0, "off by {worst} m, {rejected} frames rejected");
-        // Without the ways past a post weighed, the estimate runs into the goal mouth and the
-        // frames that show the bounce are rejected.
-        let off = BallFilterConfig { post_doubt_m: -1.0, ..BallFilterConfig::default() };
-        let (worst, rejected) = past_a_post(off, after);
-        assert!(worst > 0.03 && rejected > 0, "off by {worst} m, {rejected} frames rejected");
+        for phase in [0.0, 0.25, 0.5, 0.75] {
+            let (worst, rejected) = past_a_post(BallFilterConfig::default(), after, phase);
+            assert!(worst < 0.015 && rejected == 0, "{phase}: off by {worst} m, {rejected} frames rejected");
+            // Without the ways past a post weighed, the estimate runs into the goal mouth and
+            // the frames that show the bounce are rejected.
+            let off = BallFilterConfig { post_doubt_m: -1.0, ..BallFilterConfig::default() };
+            let (worst, rejected) = past_a_post(off, after, phase);
+            assert!(worst > 0.03 && rejected > 0, "{phase}: off by {worst} m, {rejected} frames rejected");
+        }
     }
 
     #[test]
@@ -1033,10 +1072,10 @@ mod tests {
         // too: otherwise one of them, corrected by the frames, comes to follow them.)
         let after = Vec2::new(0.4, 1.0);
         let sure = BallFilterConfig { post_bounce_sigma: 0.02, ..BallFilterConfig::default() };
-        let (worst, rejected) = past_a_post(sure, after);
+        let (worst, rejected) = past_a_post(sure, after, 0.0);
         assert!(worst < 0.04 && rejected == 1, "off by {worst} m, {rejected} frames rejected");
         let late = BallFilterConfig { post_restart_within_s: 0.0, ..sure };
-        let (worst, rejected) = past_a_post(late, after);
+        let (worst, rejected) = past_a_post(late, after, 0.0);
         assert!(worst > 0.04 && rejected == 3, "off by {worst} m, {rejected} frames rejected");
     }
 
