@@ -660,15 +660,14 @@ fn rebound_by(
         PostRule::Met { reach, turn } => (reach, turn),
         _ => (0.0, 0.0),
     };
-    let r = c.radius_m + reach;
+    // The walls meet the ball's radius; a post may be met from further off (a doubt).
+    let (r, rp) = (c.radius_m, c.radius_m + reach);
     let (hl, hw, hg, depth) = (field.half_length(), field.half_width(), field.half_goal(), field.goal_depth);
     // Inside the walls' lines, nothing below can be met (each wall, goal side and post needs
     // the centre past one of them): the common case, answered at once.
-    if p.x.abs() <= hl - r && p.y.abs() <= hw - r {
+    if p.x.abs() <= hl - rp && p.y.abs() <= hw - rp {
         return None;
     }
-    let r_post = r;
-    let r = c.radius_m;
     let (sx, sy) = (if p.x >= 0.0 { 1.0 } else { -1.0 }, if p.y >= 0.0 { 1.0 } else { -1.0 });
     // (time back to the crossing, inward normal, line offset, a post)
     let mut best: Option<(f32, Vec2, f32, bool)> = None;
@@ -712,7 +711,6 @@ fn rebound_by(
     // the wall is nearer than the corner).
     let post = Vec2::new(sx * hl, sy * hg);
     let m = p - post;
-    let rp = r_post;
     let (mv, vv) = (m.dot(v), v.length_squared());
     let disc = mv * mv + vv * (rp * rp - m.length_squared());
     // As modelled, the centre is within the post's reach now (having come in within the step);
