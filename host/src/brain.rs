@@ -14,6 +14,7 @@ use crate::{
     control::{
         avoidance::{MAX_OBSTACLES, Obstacle},
         diff_drive::WheelSpeeds,
+        facing,
         motion::{self, MotionConfig, Pose},
     },
     filter::ball::Trajectory,
@@ -256,6 +257,8 @@ struct RobotSlot {
     task: Task,
     /// The wheel speeds sent last, m/s.
     last: WheelSpeeds,
+    /// Whether it was last driven leading with its back ([`facing::leads_with_back`]).
+    reversing: bool,
     /// The interception time t* chosen on its last tick, s from then.
     t_star: Option<f32>,
     /// Whether the task was given (by [`Brain::set_task`]) rather than the default.
@@ -403,6 +406,7 @@ impl Brain {
             id,
             task: Task::ChaseBall,
             last: WheelSpeeds { left: 0.0, right: 0.0 },
+            reversing: false,
             t_star: None,
             assigned: false,
             holding: false,
@@ -517,6 +521,7 @@ impl Brain {
             }
             if let Some(s) = self.slot(r.id) {
                 s.last = w;
+                s.reversing = facing::leads_with_back(s.reversing, w);
             }
         }
         self.trajectory = trajectory;
@@ -630,7 +635,7 @@ impl Brain {
         report: bool,
     ) -> Action {
         let c = &self.config;
-        let reversing = slot.last.left + slot.last.right < 0.0;
+        let reversing = slot.reversing;
         // Steered on the heading the robot will have when this command has taken hold (the radio,
         // then the motors' lag): a robot turning fast is steered on where it is going, not
         // where it was (the wheels cannot reverse a turn sooner).

@@ -1,6 +1,7 @@
 //! Obstacle avoidance of section 2.2: a target direction that passes too close to an obstacle
 //! is turned to run tangent to the obstacle's allowed clearance, on the side that turns it
-//! least; the walls hold the direction along them. It is recomputed every tick, so paths are
+//! least, and never on a side where the clearance reaches past the walls' bounds (no way through
+//! there); the walls hold the direction along them. It is recomputed every tick, so paths are
 //! replanned continuously.
 
 use crate::geom::{Vec2, wrap};
@@ -79,7 +80,13 @@ pub fn avoid(p: Vec2, heading: f32, theta: f32, reach: f32, obstacles: &[Obstacl
                 // into a wall).
                 let out = (-to).y.atan2(-to.x);
                 let d = wrap(theta - out);
-                return hold_off_walls(p, wrap(out + d.clamp(-1.2, 1.2)), theta, bounds);
+                let leave = hold_off_walls(p, wrap(out + d.clamp(-1.2, 1.2)), theta, bounds);
+                // Not by a way the walls turn back past the obstacle (out towards a wall is
+                // along it, which ran a robot along the wall past the obstacle it was inside the
+                // clearance of, and into its body): then straight out, less what runs into a
+                // wall.
+                let approaches = Vec2::new(leave.cos(), leave.sin()).dot(to) > 0.0;
+                return if approaches { hold_off_walls(p, out, out, bounds) } else { leave };
             }
             let along = to.dot(u);
             if along <= 0.0 || along - o.radius > reach {
@@ -96,18 +103,28 @@ pub fn avoid(p: Vec2, heading: f32, theta: f32, reach: f32, obstacles: &[Obstacl
         let half = (o.radius / to.length()).clamp(-1.0, 1.0).asin();
         let (left, right) = (wrap(base + half), wrap(base - half));
         // A tangent that runs out of the bounds (into a wall) within a short way is the wrong
-        // side to pass on: the walls would turn the robot back into the obstacle.
-        let walled = |t: f32| {
-            let q = p + Vec2::new(t.cos(), t.sin()) * WALL_LOOKAHEAD_M;
+        // side to pass on: the walls would turn the robot back into the obstacle. So is a side
+        // where the obstacle's clearance reaches past the bounds: there is no way through
+        // between it and the wall (a robot squeezing through there turned on the spot, and its
+        // corners met the obstacle).
+        let outside = |q: Vec2| {
             q.x > bounds.hi.x.max(p.x)
                 || q.x < bounds.lo.x.min(p.x)
                 || q.y > bounds.hi.y.max(p.y)
                 || q.y < bounds.lo.y.min(p.y)
         };
-        let cost = |t: f32| {
-            wrap(t - theta).abs() + 0.3 * wrap(t - heading).abs() + if walled(t) { 10.0 } else { 0.0 }
+        let side = (to / to.length()).perp();
+        let walled = |t: f32, passing: Vec2| {
+            outside(p + Vec2::new(t.cos(), t.sin()) * WALL_LOOKAHEAD_M) || outside(passing)
         };
-        dir = if cost(left) <= cost(right) { left } else { right };
+        let cost = |t: f32, passing: Vec2| {
+            wrap(t - theta).abs()
+                + 0.3 * wrap(t - heading).abs()
+                + if walled(t, passing) { 10.0 } else { 0.0 }
+        };
+        // The left tangent passes the obstacle on its side to the left of the line to it.
+        let (by_left, by_right) = (o.centre + side * o.radius, o.centre - side * o.radius);
+        dir = if cost(left, by_left) <= cost(right, by_right) { left } else { right };
     }
     hold_off_walls(p, dir, theta, bounds)
 }
@@ -168,6 +185,29 @@ mod tests {
         assert!((d - expect).abs() < 1e-3, "{d} vs {expect}");
         // An obstacle beyond the target does not matter.
         assert_eq!(avoid(Vec2::ZERO, 0.0, 0.0, 0.2, &o, Bounds::inside(FIELD, 0.1)), 0.0);
+    }
+
+    #[test]
+    fn no_way_is_taken_between_an_obstacle_and_a_wall_its_clearance_reaches() {
+        // The obstacle sits a little below the line, so the nearer tangent passes above it; but
+        // its clearance reaches past the bounds there (0.43 + 0.31 > 0.623): the way is below.
+        let bounds = Bounds::inside(FIELD, 0.137);
+        let o = [Obstacle { centre: Vec2::new(0.5, 0.43), radius: 0.31, slow_near: true }];
+        let d = avoid(Vec2::new(0.0, 0.45), 0.0, 0.0, 1.0, &o, bounds);
+        assert!(d < -0.3, "{d}");
+    }
+
+    #[test]
+    fn inside_a_clearance_by_a_wall_the_robot_does_not_leave_along_the_wall_past_the_obstacle() {
+        // At the upper bound, inside the clearance of an obstacle below and behind it, wishing
+        // to go on past it: out towards the wall is along it, back past the obstacle. It goes
+        // straight out instead, less the part into the wall.
+        let bounds = Bounds::inside(FIELD, 0.137);
+        let (p, centre) = (Vec2::new(0.0, 0.623), Vec2::new(-0.1, 0.45));
+        let o = [Obstacle { centre, radius: 0.31, slow_near: true }];
+        let d = avoid(p, core::f32::consts::PI, core::f32::consts::PI, 1.0, &o, bounds);
+        assert!(Vec2::new(d.cos(), d.sin()).dot(centre - p) <= 1e-6, "{d}");
+        assert!(d.abs() < 1e-4, "{d}");
     }
 
     #[test]

@@ -177,6 +177,16 @@ pub const GOTO_LIMIT_S: f64 = 8.0;
 /// obstacles), with `obstacles` static robots placed on the straight way between them (all of
 /// them: a layout that cannot be made is drawn again); 8 s, judged at the end.
 pub fn goto(seed: u64, obstacles: usize, brain: BrainConfig) -> GotoOutcome {
+    goto_watched(seed, obstacles, brain, |_| {})
+}
+
+/// [`goto`], with `watch` called after every step (to trace a trial).
+pub fn goto_watched(
+    seed: u64,
+    obstacles: usize,
+    brain: BrainConfig,
+    mut watch: impl FnMut(&SimLoop),
+) -> GotoOutcome {
     let mut rng = Pcg64::seed_from_u64(seed);
     let config = SimConfig { seed, ..SimConfig::default() };
     let (field, robot) = (config.field, config.robot.model);
@@ -222,6 +232,7 @@ pub fn goto(seed: u64, obstacles: usize, brain: BrainConfig) -> GotoOutcome {
     let mut track: Vec<(f64, Vec2)> = Vec::new();
     while lp.sim.time() < GOTO_LIMIT_S {
         lp.step();
+        watch(&lp);
         contact |= lp.sim.robot_in_contact(TeamColor::Yellow, 0);
         let Some(r) = lp.sim.robot(TeamColor::Yellow, 0) else { break };
         let p = Vec2::new(r.x, r.y);
