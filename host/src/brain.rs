@@ -642,7 +642,12 @@ impl Brain {
         let lead = c.world.latency.command_latency_s as f32 + c.robot.motor_time_constant_s;
         let led = r.turn_rate.signum() * (r.turn_rate.abs() - c.motion.lead_above_rad_s).max(0.0);
         let pose = Pose { position: r.position, heading: wrap(r.heading + led * lead), reversing };
-        let contest = !report && matches!(slot.task, Task::Shoot { .. });
+        // A robot going for the ball, and the goalkeeper (opponents crowd our goal mouth: kept
+        // off by a robot's clearance it froze short of its post while they walked the ball
+        // in), keep off others only as far as bodies touching.
+        let keeper =
+            c.strategy.goalkeeper.contests_opponents && self.team.role(r.id) == Some(Role::Goalkeeper);
+        let contest = !report && (keeper || matches!(slot.task, Task::Shoot { .. }));
         let mut obstacles = self.obstacles(r.id, contest);
         let ball = self.play_ball();
         // The teammates a kick must not hit: all but this robot and the one a shot is aimed at

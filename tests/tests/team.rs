@@ -108,3 +108,43 @@ fn the_goalkeeper_and_the_defender_never_put_the_ball_in_our_goal() {
         }
     }
 }
+
+/// Where our goalkeeper (robot 0, starting in the middle of its line) is after 2 s, with an
+/// opponent standing still by our post at (−1.20, −0.36) and the ball at rest by the end wall
+/// beside the goal below it, behind the goalie's line: it goes to block the ball at the post.
+fn goalie_by_a_crowded_post(contests: bool) -> Vec2 {
+    let setup = Setup {
+        ball_xy: (-1.345, -0.33),
+        ball_velocity: (0.0, 0.0),
+        robots: vec![
+            RobotSetup {
+                team: TeamColor::Yellow,
+                id: 0,
+                x: -1.27,
+                y: 0.0,
+                heading: core::f32::consts::FRAC_PI_2,
+            },
+            RobotSetup { team: TeamColor::Blue, id: 0, x: -1.20, y: -0.45, heading: 0.0 },
+        ],
+    };
+    let mut brain = BrainConfig::default();
+    brain.strategy.goalkeeper.contests_opponents = contests;
+    let mut lp = SimLoop::new(SimConfig::default(), &setup, brain);
+    assert!(lp.brain.set_role(0, Role::Goalkeeper));
+    while lp.sim.time() < 2.0 {
+        lp.step();
+    }
+    let r = lp.sim.robot(TeamColor::Yellow, 0).expect("our goalie");
+    Vec2::new(r.x, r.y)
+}
+
+#[test]
+fn the_goalkeeper_gets_to_its_post_past_an_opponent_standing_by_it() {
+    // Kept off the opponent by a robot's clearance (31 cm), the goalie stopped short of the post
+    // while opponents walked the ball in past it; it keeps off them as far as bodies touching.
+    let at = goalie_by_a_crowded_post(true);
+    assert!(at.y < -0.15, "the goalie stands at {at}, short of the post");
+    let kept_off = goalie_by_a_crowded_post(false);
+    println!("contesting: {at}; kept off: {kept_off}");
+    assert!(kept_off.y > at.y + 0.05, "kept off by the clearance it stands at {kept_off}, as near as {at}");
+}

@@ -50,6 +50,9 @@ pub struct GoalkeeperConfig {
     /// ball is within its corners' reach (turning would sweep the ball in). 90 turns the hold
     /// off.
     pub along_line_deg: f32,
+    /// The goalie keeps off opponents only as far as bodies touching (as a robot going for the
+    /// ball does), not by a robot's clearance: opponents crowd our goal mouth.
+    pub contests_opponents: bool,
 }
 
 impl Default for GoalkeeperConfig {
@@ -66,6 +69,7 @@ impl Default for GoalkeeperConfig {
             clear_depth_m: 0.05,
             pinned_gap_m: 0.05,
             along_line_deg: 20.0,
+            contests_opponents: true,
         }
     }
 }
