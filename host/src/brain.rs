@@ -257,7 +257,8 @@ struct RobotSlot {
     task: Task,
     /// The wheel speeds sent last, m/s.
     last: WheelSpeeds,
-    /// Whether it was last driven leading with its back ([`facing::leads_with_back`]).
+    /// Whether it was last driven leading with its back ([`facing::leads_with_back`]): kept
+    /// across a new task and a stop, whose first commands lead with the face it had.
     reversing: bool,
     /// The interception time t* chosen on its last tick, s from then.
     t_star: Option<f32>,

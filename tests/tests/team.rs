@@ -110,9 +110,10 @@ fn the_goalkeeper_and_the_defender_never_put_the_ball_in_our_goal() {
 }
 
 /// Where our goalkeeper (robot 0, starting in the middle of its line) is after 2 s, with an
-/// opponent standing still by our post at (−1.20, −0.36) and the ball at rest by the end wall
+/// opponent standing still by our post at (−1.20, −0.45) and the ball at rest by the end wall
 /// beside the goal below it, behind the goalie's line: it goes to block the ball at the post.
-fn goalie_by_a_crowded_post(contests: bool) -> Vec2 {
+/// Also whether the goalie's body touched the opponent's.
+fn goalie_by_a_crowded_post(contests: bool) -> (Vec2, bool) {
     let setup = Setup {
         ball_xy: (-1.345, -0.33),
         ball_velocity: (0.0, 0.0),
@@ -131,20 +132,23 @@ fn goalie_by_a_crowded_post(contests: bool) -> Vec2 {
     brain.strategy.goalkeeper.contests_opponents = contests;
     let mut lp = SimLoop::new(SimConfig::default(), &setup, brain);
     assert!(lp.brain.set_role(0, Role::Goalkeeper));
+    let mut contact = false;
     while lp.sim.time() < 2.0 {
         lp.step();
+        contact |= lp.sim.robot_in_contact(TeamColor::Yellow, 0);
     }
     let r = lp.sim.robot(TeamColor::Yellow, 0).expect("our goalie");
-    Vec2::new(r.x, r.y)
+    (Vec2::new(r.x, r.y), contact)
 }
 
 #[test]
 fn the_goalkeeper_gets_to_its_post_past_an_opponent_standing_by_it() {
     // Kept off the opponent by a robot's clearance (31 cm), the goalie stopped short of the post
     // while opponents walked the ball in past it; it keeps off them as far as bodies touching.
-    let at = goalie_by_a_crowded_post(true);
+    let (at, contact) = goalie_by_a_crowded_post(true);
     assert!(at.y < -0.15, "the goalie stands at {at}, short of the post");
-    let kept_off = goalie_by_a_crowded_post(false);
+    assert!(!contact, "kept off as far as bodies touching, it still does not touch the opponent");
+    let (kept_off, _) = goalie_by_a_crowded_post(false);
     println!("contesting: {at}; kept off: {kept_off}");
     assert!(kept_off.y > at.y + 0.05, "kept off by the clearance it stands at {kept_off}, as near as {at}");
 }

@@ -1,7 +1,7 @@
 //! Obstacle avoidance of section 2.2: a target direction that passes too close to an obstacle
 //! is turned to run tangent to the obstacle's allowed clearance, on the side that turns it
-//! least, and never on a side where the clearance reaches past the walls' bounds (no way through
-//! there); the walls hold the direction along them. It is recomputed every tick, so paths are
+//! least, a side where the clearance reaches past the walls' bounds costed as walled (no way
+//! through there); the walls hold the direction along them. It is recomputed every tick, so paths are
 //! replanned continuously.
 
 use crate::geom::{Vec2, wrap};
@@ -106,7 +106,10 @@ pub fn avoid(p: Vec2, heading: f32, theta: f32, reach: f32, obstacles: &[Obstacl
         // side to pass on: the walls would turn the robot back into the obstacle. So is a side
         // where the obstacle's clearance reaches past the bounds: there is no way through
         // between it and the wall (a robot squeezing through there turned on the spot, and its
-        // corners met the obstacle).
+        // corners met the obstacle). Judged at the point of the clearance straight across the
+        // line to the obstacle on that side (judged by how far the whole circle reaches through
+        // the wall that side faces, the trials settled less often on every seed set tried:
+        // 2,840 → 2,811 of 3,000).
         let outside = |q: Vec2| {
             q.x > bounds.hi.x.max(p.x)
                 || q.x < bounds.lo.x.min(p.x)

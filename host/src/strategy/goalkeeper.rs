@@ -50,8 +50,9 @@ pub struct GoalkeeperConfig {
     /// ball is within its corners' reach (turning would sweep the ball in). 90 turns the hold
     /// off.
     pub along_line_deg: f32,
-    /// The goalie keeps off opponents only as far as bodies touching (as a robot going for the
-    /// ball does), not by a robot's clearance: opponents crowd our goal mouth.
+    /// The goalie steers round other robots as a robot going for the ball does: opponents, and
+    /// teammates near the ball, kept off only as far as bodies touching and not slowed near,
+    /// not by a robot's clearance (opponents crowd our goal mouth).
     pub contests_opponents: bool,
 }
 
