@@ -404,6 +404,10 @@ struct TournamentArgs {
     /// by --us replaces its strategy.variant).
     #[arg(long)]
     config: Option<PathBuf>,
+    /// Their brain's configuration when they are a variant (the same form as --config; the
+    /// defaults without it).
+    #[arg(long)]
+    them_config: Option<PathBuf>,
 }
 
 /// A team colour.
@@ -1434,11 +1438,9 @@ mod play {
             preset: (a.preset.clone(), field),
             jobs: a.jobs.unwrap_or(cores),
             shard,
-            brain: match &a.config {
-                // One configuration file serves every command: its brain here.
-                Some(path) => host::config::HostConfig::load(path).map_err(anyhow::Error::msg)?.brain,
-                None => BrainConfig::default(),
-            },
+            // One configuration file serves every command: its brain here.
+            brain: super::host_config(a.config.as_deref())?.brain,
+            their_brain: super::host_config(a.them_config.as_deref())?.brain,
         };
         cfg.check().map_err(anyhow::Error::msg)?;
         let mine = (0..cfg.matches).filter(|i| i % shard.1 == shard.0).count() as u64;

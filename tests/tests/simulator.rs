@@ -182,11 +182,12 @@ fn a_robot_in_a_goal_is_pushed_out() {
 
 #[test]
 fn the_host_brain_plays_a_whole_5_v_5_match_against_chaser() {
-    // Seed 12's match has goals, so the goal checks below check something (seed 11's had 4 until
-    // the simulator stopped bouncing balls off posts they pass; it now has none).
+    // Seed 14's match has goals, so the goal checks below check something (seed 11's had 4 until
+    // the simulator stopped bouncing balls off posts they pass; seed 12's until the second
+    // active agent).
     let rules = RefereeConfig { half_duration_s: 60.0, ..demo::match_rules() };
     let mut lp = SimLoop::new(
-        SimConfig { seed: 12, ..SimConfig::default() },
+        SimConfig { seed: 14, ..SimConfig::default() },
         &demo::match_setup(5),
         BrainConfig::default(),
     )

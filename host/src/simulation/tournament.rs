@@ -73,8 +73,10 @@ pub struct TournamentConfig {
     /// Only matches with i mod K = I: (I, K).
     pub shard: (u64, u64),
     /// The brain of our side when it is a variant (the variant replaces its
-    /// `strategy.variant`); the other side's brain, if a variant, plays the defaults.
+    /// `strategy.variant`).
     pub brain: BrainConfig,
+    /// The other side's brain when it is a variant (the defaults unless `--them-config`).
+    pub their_brain: BrainConfig,
 }
 
 impl TournamentConfig {
@@ -371,7 +373,7 @@ pub fn play_match(cfg: &TournamentConfig, i: u64) -> MatchOut {
     };
     let sim_config = SimConfig { seed, field: cfg.preset.1, ..SimConfig::default() };
     // The loop's own brain is ours when we are a variant, else theirs.
-    let theirs = BrainConfig::default();
+    let theirs = cfg.their_brain;
     let (primary, other, primary_is_us) = match (cfg.us.1, cfg.them.1) {
         (Side::Variant(v), other) => (v, other, true),
         (other, Side::Variant(v)) => (v, other, false),
@@ -465,6 +467,7 @@ mod tests {
             jobs: 2,
             shard: (0, 1),
             brain: BrainConfig::default(),
+            their_brain: BrainConfig::default(),
         }
     }
 

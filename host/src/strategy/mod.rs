@@ -83,6 +83,16 @@ impl Variant {
     fn decision(&self) -> bool {
         matches!(self, Self::Full | Self::NoSpar)
     }
+
+    /// Active agents besides the one the choice makes, when the configuration leaves it open:
+    /// one (section 3.3's "one or a few agents"), but none for `cmu97` ("the agent that goes
+    /// to the ball is viewed as the active agent, while the other teammates are passive").
+    pub fn supporters(&self) -> u8 {
+        match self {
+            Self::Cmu97 | Self::None => 0,
+            Self::Full | Self::NoSpar | Self::NoDecision => 1,
+        }
+    }
 }
 
 /// The strategy's configuration: the variant and every idea's named values.
@@ -104,8 +114,11 @@ pub struct StrategyConfig {
     /// A ball the camera loses (hidden under a robot, say) is played where it was last seen for
     /// this long, s.
     pub ball_memory_s: f32,
-    /// Attackers besides the active one that also go for the ball (the next quickest to it).
-    pub supporters: u8,
+    /// Attackers besides the active one that also go for the ball, the next quickest to it:
+    /// section 3.3's "one or a few" active agents. Unset: the variant's own
+    /// ([`Variant::supporters`]: one for CMUnited-98/99's variants, none for `cmu97`, whose
+    /// single active agent is CMUnited-97's).
+    pub supporters: Option<u8>,
     /// Kickoffs and stops.
     pub restart: RestartConfig,
 }
@@ -120,7 +133,7 @@ impl Default for StrategyConfig {
             selection: SelectionConfig::default(),
             spar: SparConfig::default(),
             ball_memory_s: 3.0,
-            supporters: 0,
+            supporters: None,
             restart: RestartConfig::default(),
         }
     }
@@ -242,9 +255,10 @@ impl Team {
         // Supporters: the attackers next quickest to the ball (by T̂ to kick it at the goal)
         // contest it too.
         let goal = Vec2::new(scene.field.half_length(), 0.0);
+        let n_supporters = cfg.supporters.unwrap_or_else(|| cfg.variant.supporters());
         let mut others: heapless::Vec<(f32, u8), MAX_ROBOTS> = attackers
             .iter()
-            .filter(|_| cfg.supporters > 0)
+            .filter(|_| n_supporters > 0)
             .filter(|a| {
                 choice.is_some_and(|c| {
                     c.active() != a.id && !matches!(c, Choice::Pass { to, .. } if to == a.id)
@@ -254,7 +268,7 @@ impl Team {
             .collect();
         others.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         let supporters: heapless::Vec<u8, MAX_ROBOTS> =
-            others.iter().take(usize::from(cfg.supporters)).map(|(_, id)| *id).collect();
+            others.iter().take(usize::from(n_supporters)).map(|(_, id)| *id).collect();
         let mut placed: heapless::Vec<Vec2, MAX_ROBOTS> = heapless::Vec::new();
         let mut new_places: heapless::Vec<(u8, Vec2), MAX_ROBOTS> = heapless::Vec::new();
         let mut passive = 0;
@@ -450,9 +464,13 @@ pub(crate) mod tests {
             assert_eq!(role(1), Some(Role::Defender));
             let active = team.choice().expect("an action").active();
             assert!([2, 3, 4].contains(&active), "{active}");
-            let shooters = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).count();
-            assert_eq!(shooters, 1, "one active agent: {plans:?}");
-            // The ablations: without the decision the attacker nearest the ball shoots.
+            let shooters =
+                |plans: &Plans| plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).count();
+            assert_eq!(shooters(&plans), 2, "the active agent and a supporter: {plans:?}");
+            let one = StrategyConfig { supporters: Some(0), ..cfg };
+            assert_eq!(shooters(&Team::default().plan(&one, s, &[], Restart::None)), 1);
+            // The ablations: without the decision the attacker nearest the ball shoots, and
+            // CMUnited-97 has one active agent.
             let plans = Team::default().plan(
                 &StrategyConfig { variant: Variant::Cmu97, ..cfg },
                 s,
@@ -460,6 +478,7 @@ pub(crate) mod tests {
                 Restart::None,
             );
             assert!(plans.iter().any(|p| p.id == 4 && matches!(p.task, Task::Shoot { .. })), "{plans:?}");
+            assert_eq!(shooters(&plans), 1, "one active agent: {plans:?}");
             // A pinned role is kept.
             let plans = Team::default().plan(&cfg, s, &[(4, Role::Goalkeeper)], Restart::None);
             assert_eq!(plans.iter().find(|p| p.id == 4).map(|p| p.role), Some(Role::Goalkeeper));
