@@ -182,18 +182,25 @@ fn a_robot_in_a_goal_is_pushed_out() {
 
 #[test]
 fn the_host_brain_plays_a_whole_5_v_5_match_against_chaser() {
-    // Seed 14's match has goals, so the goal checks below check something (seed 11's had 4 until
-    // the simulator stopped bouncing balls off posts they pass; seed 12's until the second
-    // active agent).
+    // The first match from seed 12 up with goals, so that the goal checks below check
+    // something (a pinned seed's goals came and went with every change of play: seed 11's, then
+    // 12's, then 14's). Our team scores in most matches, so a run of eight without a goal fails.
     let rules = RefereeConfig { half_duration_s: 60.0, ..demo::match_rules() };
-    let mut lp = SimLoop::new(
-        SimConfig { seed: 14, ..SimConfig::default() },
-        &demo::match_setup(5),
-        BrainConfig::default(),
-    )
-    .with_opponent(Opponent::Chaser)
-    .with_referee(rules);
-    lp.run_until(200.0);
+    let play = |seed: u64| {
+        let mut lp = SimLoop::new(
+            SimConfig { seed, ..SimConfig::default() },
+            &demo::match_setup(5),
+            BrainConfig::default(),
+        )
+        .with_opponent(Opponent::Chaser)
+        .with_referee(rules);
+        lp.run_until(200.0);
+        lp
+    };
+    let lp = (12..20)
+        .map(play)
+        .find(|lp| lp.score().iter().sum::<u32>() > 0)
+        .expect("eight matches without a goal");
     assert!(lp.finished(), "the match did not end");
     assert!((lp.sim.time() - 120.0).abs() < 0.01, "two halves of 60 s: {}", lp.sim.time());
     let games: Vec<&GameEvent> =

@@ -203,6 +203,13 @@ pub fn drive(
 ) -> Drive {
     let (features, backwards) = chosen_features(cfg, pose, goal);
     let t_hat = estimate_for(cfg, goal.heading).estimate(features);
+    // Inside an obstacle's clearance the way is out of it, whatever the target: the face that
+    // leads is kept. Chosen by the target there, a target square to the way out swapped faces
+    // every few degrees the robot turned, and it turned back and forth on the spot for seconds.
+    let room = half_extent - Vec2::splat(robot.radius_m() + cfg.wall_gap_m + OFF_WALL_M);
+    let off_walls = pose.position.abs().cmple(room).all();
+    let inside = off_walls && obstacles.iter().any(|o| (o.centre - pose.position).length() <= o.radius);
+    let backwards = if inside && goal.facing == Facing::Either { pose.reversing } else { backwards };
     // A pose whose approach from behind (section 2.1's clearance c) lies in a wall is met
     // with the other face leading, whose approach lies on the field.
     let backwards = match goal.heading {
@@ -365,6 +372,10 @@ fn cap_turn(cfg: &MotionConfig, half_track_m: f32, wheels: WheelSpeeds, error: f
     WheelSpeeds { left: forward - turn, right: forward + turn }
 }
 
+/// How far inside the walls' bounds a robot must be for its face to be kept inside an
+/// obstacle's clearance, m (squeezed between one and a wall, the other face may be the way out).
+const OFF_WALL_M: f32 = 0.05;
+
 /// The slowest a robot is driven along its heading in the final radius, m/s (slower, stiction
 /// holds the wheels; as [`turn_on_spot`]'s least wheel speed).
 const FINAL_MIN_SPEED_M_S: f32 = 0.03;
@@ -391,6 +402,34 @@ mod tests {
     use super::*;
 
     const FIELD: Vec2 = Vec2::new(1.37, 0.76);
+
+    #[test]
+    fn inside_an_obstacles_clearance_the_face_that_leads_is_kept() {
+        // Inside the clearance of an obstacle ahead, the target square to the way out (-x): by
+        // the target alone the back would lead (it points 65° from the target, the front 115°);
+        // inside, each face keeps leading, turning its own way. Off the obstacle the target
+        // chooses, whatever the face was.
+        let cfg = MotionConfig::default();
+        let robot = RobotModel::CMUNITED99;
+        let goal = Goal {
+            target: Vec2::new(0.0, 0.6),
+            heading: None,
+            arrive_in_s: None,
+            facing: Facing::Either,
+            final_stage: false,
+        };
+        let heading = -25f32.to_radians();
+        let ob = [Obstacle { centre: Vec2::new(0.25, 0.0), radius: 0.31, slow_near: true }];
+        let turn = |reversing: bool, obstacles: &[Obstacle]| {
+            let pose = Pose { position: Vec2::ZERO, heading, reversing };
+            let w = drive(&cfg, &robot, pose, &goal, obstacles, FIELD).wheels;
+            (w.right - w.left).signum()
+        };
+        assert_eq!(turn(false, &ob), 1.0, "the front turns left, round to the way out");
+        assert_eq!(turn(true, &ob), -1.0, "the back turns right, round to it");
+        let far = [Obstacle { centre: Vec2::new(0.9, 0.0), ..ob[0] }];
+        assert_eq!(turn(false, &far), turn(true, &far), "off the obstacle, one face by the target");
+    }
 
     #[test]
     fn a_goalie_on_its_line_facing_a_little_out_turns_by_its_error_not_a_quarter_turn() {
