@@ -88,6 +88,11 @@ pub struct MotionConfig {
     pub lead_above_rad_s: f32,
     /// Backwards is taken only when it saves at least this much turning, rad.
     pub backward_margin_rad: f32,
+    /// Inside an obstacle's clearance (off the walls' bounds) the face that leads is kept. Off by
+    /// default: on, it lets more goto trials past robots settle (3,317 → 3,358 of 3,500), but in matches our
+    /// robots pushed more balls into our own goal (against `chaser`, 22 → 42 own goals in 400
+    /// matches; host/README.md).
+    pub keep_face_inside_clearance: bool,
     /// T̂ to a pose (stopping there with a heading).
     pub time_estimate: TimeEstimate,
     /// T̂ to meet a point on the way (no heading, no stop): interception.
@@ -117,6 +122,7 @@ impl Default for MotionConfig {
             turn_decel_rad_s2: 60.0,
             lead_above_rad_s: 1.0,
             backward_margin_rad: 0.35,
+            keep_face_inside_clearance: false,
             time_estimate: TimeEstimate::POSE,
             reach_estimate: TimeEstimate::REACH,
         }
@@ -208,7 +214,9 @@ pub fn drive(
     // every few degrees the robot turned, and it turned back and forth on the spot for seconds.
     let room = half_extent - Vec2::splat(robot.radius_m() + cfg.wall_gap_m + OFF_WALL_M);
     let off_walls = pose.position.abs().cmple(room).all();
-    let inside = off_walls && obstacles.iter().any(|o| (o.centre - pose.position).length() <= o.radius);
+    let inside = cfg.keep_face_inside_clearance
+        && off_walls
+        && obstacles.iter().any(|o| (o.centre - pose.position).length() <= o.radius);
     let backwards = if inside && goal.facing == Facing::Either { pose.reversing } else { backwards };
     // A pose whose approach from behind (section 2.1's clearance c) lies in a wall is met
     // with the other face leading, whose approach lies on the field.
@@ -404,12 +412,12 @@ mod tests {
     const FIELD: Vec2 = Vec2::new(1.37, 0.76);
 
     #[test]
-    fn inside_an_obstacles_clearance_the_face_that_leads_is_kept() {
+    fn inside_an_obstacles_clearance_the_face_that_leads_is_kept_when_asked() {
         // Inside the clearance of an obstacle ahead, the target square to the way out (-x): by
         // the target alone the back would lead (it points 65° from the target, the front 115°);
         // inside, each face keeps leading, turning its own way. Off the obstacle the target
         // chooses, whatever the face was.
-        let cfg = MotionConfig::default();
+        let cfg = MotionConfig { keep_face_inside_clearance: true, ..MotionConfig::default() };
         let robot = RobotModel::CMUNITED99;
         let goal = Goal {
             target: Vec2::new(0.0, 0.6),
