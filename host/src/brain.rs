@@ -198,7 +198,15 @@ impl BrainConfig {
     /// # Errors
     /// Cannot happen for a configuration of finite numbers; named if it does.
     pub fn to_toml(&self) -> Result<String, ConfigError> {
-        toml::to_string(self).map_err(|e| ConfigError::Parse(e.to_string()))
+        let mut text = toml::to_string(self).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        if self.strategy.supporters.is_none() {
+            // An unset key is left out by TOML: shown as a comment, so that it can be found.
+            let note = "# supporters = 1   # default: the variant's own (1; 0 for cmu97)\n";
+            if let Some(i) = text.find("\n[strategy]\n") {
+                text.insert_str(i + "\n[strategy]\n".len(), note);
+            }
+        }
+        Ok(text)
     }
 }
 

@@ -163,6 +163,12 @@ mod tests {
         assert_eq!(back.radio, SerialConfig::default());
         assert!(back.team_given, "the printed file gives the colour");
         assert!(text.contains("[match]") && text.contains("[radio]") && text.contains("[strategy.spar]"));
+        // The unset `supporters` is shown, and set it reads back.
+        assert!(text.contains("[strategy]\n# supporters = 1"), "{text}");
+        for n in [0u8, 2] {
+            let set = text.replace("# supporters = 1", &format!("supporters = {n}"));
+            assert_eq!(HostConfig::from_toml(&set).expect("read back").brain.strategy.supporters, Some(n));
+        }
     }
 
     #[test]

@@ -1443,6 +1443,12 @@ mod play {
             their_brain: super::host_config(a.them_config.as_deref())?.brain,
         };
         cfg.check().map_err(anyhow::Error::msg)?;
+        if a.them_config.is_some() && !matches!(cfg.them.1, Side::Variant(_)) {
+            anyhow::bail!(
+                "--them-config: --them {} is a simulator team, which has no brain to configure",
+                a.them
+            );
+        }
         let mine = (0..cfg.matches).filter(|i| i % shard.1 == shard.0).count() as u64;
         let bar = indicatif::ProgressBar::new(mine);
         bar.set_style(

@@ -130,6 +130,11 @@ fn numbers_outside_their_ranges_are_refused_with_the_range() {
         (vec!["scenario", "/dev/zero"], "over 1048576 bytes: not a scenario"),
         (vec!["calibrate", "/dev/zero"], "over 1048576 bytes: not a points file"),
         (vec!["tournament", "--config", "/dev/zero"], "over 1048576 bytes: not a configuration"),
+        (vec!["tournament", "--them-config", "/dev/zero"], "over 1048576 bytes: not a configuration"),
+        (
+            vec!["tournament", "--them", "chaser", "--them-config", "/dev/null"],
+            "--them chaser is a simulator team",
+        ),
         (vec!["tournament", "merge", "/dev/zero"], "over 1048576 bytes: not a tournament's --json output"),
     ] {
         let out = cmunited(&args);

@@ -88,10 +88,11 @@ pub struct MotionConfig {
     pub lead_above_rad_s: f32,
     /// Backwards is taken only when it saves at least this much turning, rad.
     pub backward_margin_rad: f32,
-    /// Inside an obstacle's clearance (off the walls' bounds) the face that leads is kept. Off by
-    /// default: on, it lets more goto trials past robots settle (3,317 → 3,358 of 3,500), but in matches our
-    /// robots pushed more balls into our own goal (against `chaser`, 22 → 42 own goals in 400
-    /// matches; host/README.md).
+    /// Inside an obstacle's clearance (any obstacle's, the ball's going-round circle too; off
+    /// the walls' bounds) the face that leads is kept. Off by default: on, it lets more goto
+    /// trials past robots settle (3,317 → 3,358 of 3,500), but in matches our robots pushed
+    /// more balls into our own goal (against `chaser`, 22 → 42 own goals in 400 matches;
+    /// host/README.md). T̂ stays the estimate for the face the target would choose.
     pub keep_face_inside_clearance: bool,
     /// T̂ to a pose (stopping there with a heading).
     pub time_estimate: TimeEstimate,
@@ -212,8 +213,8 @@ pub fn drive(
     // Inside an obstacle's clearance the way is out of it, whatever the target: the face that
     // leads is kept. Chosen by the target there, a target square to the way out swapped faces
     // every few degrees the robot turned, and it turned back and forth on the spot for seconds.
-    let room = half_extent - Vec2::splat(robot.radius_m() + cfg.wall_gap_m + OFF_WALL_M);
-    let off_walls = pose.position.abs().cmple(room).all();
+    let off_wall_box = half_extent - Vec2::splat(robot.radius_m() + cfg.wall_gap_m + OFF_WALL_M);
+    let off_walls = pose.position.abs().cmple(off_wall_box).all();
     let inside = cfg.keep_face_inside_clearance
         && off_walls
         && obstacles.iter().any(|o| (o.centre - pose.position).length() <= o.radius);
