@@ -8,11 +8,7 @@
 
 use std::time::Instant;
 
-use host::{
-    BrainConfig,
-    simulation::{SimLoop, demo},
-};
-use sim::{Opponent, RefereeConfig, SimConfig};
+use host::simulation::demo;
 
 fn main() {
     // `cargo test --benches` runs bench binaries with `--bench` absent: keep that quick.
@@ -22,14 +18,7 @@ fn main() {
     let pixels = std::env::var("PIXELS").is_ok_and(|v| v == "1");
     let mut factors = Vec::new();
     for seed in 0..runs {
-        let rules = RefereeConfig { half_duration_s: half_s, ..demo::match_rules() };
-        let mut lp = SimLoop::new(
-            SimConfig { seed, ..SimConfig::default() },
-            &demo::match_setup(5),
-            BrainConfig::default(),
-        )
-        .with_opponent(Opponent::Chaser)
-        .with_referee(rules);
+        let mut lp = demo::chaser_match(seed, half_s);
         if pixels {
             lp = lp.with_pixel_vision(sim::render::RenderConfig::default());
         }

@@ -16,7 +16,7 @@
 use std::hint::black_box;
 
 use host::{
-    Brain, BrainConfig,
+    Brain,
     runtime::TickInput,
     simulation::{SimLoop, demo},
     vision::{
@@ -24,13 +24,10 @@ use host::{
         lut::{ColorCalibration, SIM_CALIBRATION},
     },
 };
-use sim::{Opponent, SimConfig};
+use sim::SimConfig;
 
 fn default_match() -> SimLoop {
-    let rules = sim::RefereeConfig { half_duration_s: 60.0, ..demo::match_rules() };
-    SimLoop::new(SimConfig::default(), &demo::match_setup(5), BrainConfig::default())
-        .with_opponent(Opponent::Chaser)
-        .with_referee(rules)
+    demo::chaser_match(SimConfig::default().seed, 60.0)
 }
 
 #[inline(never)]

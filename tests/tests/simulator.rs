@@ -8,7 +8,7 @@ use host::{
     simulation::{Event, SimLoop, demo},
 };
 use proto::msg::TeamColor;
-use sim::{GameEvent, Opponent, Referee, RefereeConfig, RobotSetup, Scenario, Setup, Sim, SimConfig};
+use sim::{GameEvent, Referee, RefereeConfig, RobotSetup, Scenario, Setup, Sim, SimConfig};
 
 fn scenario(name: &str) -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/scenarios").join(name);
@@ -185,15 +185,8 @@ fn the_host_brain_plays_a_whole_5_v_5_match_against_chaser() {
     // The first match from seed 12 up with goals, so that the goal checks below check
     // something (a pinned seed's goals came and went with every change of play: seed 11's, then
     // 12's, then 14's). Our team scores in most matches, so a run of eight without a goal fails.
-    let rules = RefereeConfig { half_duration_s: 60.0, ..demo::match_rules() };
     let play = |seed: u64| {
-        let mut lp = SimLoop::new(
-            SimConfig { seed, ..SimConfig::default() },
-            &demo::match_setup(5),
-            BrainConfig::default(),
-        )
-        .with_opponent(Opponent::Chaser)
-        .with_referee(rules);
+        let mut lp = demo::chaser_match(seed, 60.0);
         lp.run_until(200.0);
         lp
     };

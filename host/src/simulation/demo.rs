@@ -2,7 +2,10 @@
 //! the thinnest closed loop (one robot of ours, the ball, an empty field).
 
 use proto::msg::TeamColor;
-use sim::{RefereeConfig, RobotSetup, Setup};
+use sim::{Opponent, RefereeConfig, RobotSetup, Setup, SimConfig};
+
+use super::SimLoop;
+use crate::brain::BrainConfig;
 
 /// Counts as touching when the gap between the robot's body and the ball is under this, m.
 pub const TOUCH_M: f32 = 0.01;
@@ -44,4 +47,13 @@ pub fn match_setup(n: u8) -> Setup {
 /// The default match: two halves of 60 s of sim time, ends changed at half time.
 pub fn match_rules() -> RefereeConfig {
     RefereeConfig { half_duration_s: 60.0, ..RefereeConfig::default() }
+}
+
+/// The default match on `seed`, halves of `half_s` s: our default brain's five against the
+/// simulator's `chaser`.
+pub fn chaser_match(seed: u64, half_s: f64) -> SimLoop {
+    let rules = RefereeConfig { half_duration_s: half_s, ..match_rules() };
+    SimLoop::new(SimConfig { seed, ..SimConfig::default() }, &match_setup(5), BrainConfig::default())
+        .with_opponent(Opponent::Chaser)
+        .with_referee(rules)
 }
