@@ -201,9 +201,11 @@ impl BrainConfig {
         let mut text = toml::to_string(self).map_err(|e| ConfigError::Parse(e.to_string()))?;
         if self.strategy.supporters.is_none() {
             // An unset key is left out by TOML: shown as a comment, so that it can be found.
-            let note = "# supporters = 1   # default: the variant's own (1; 0 for cmu97)\n";
+            let (ours, cmu97) = (self.strategy.variant.supporters(), Variant::Cmu97.supporters());
+            let note =
+                format!("# supporters = {ours}   # default: the variant's own ({ours}; {cmu97} for cmu97)\n");
             if let Some(i) = text.find("\n[strategy]\n") {
-                text.insert_str(i + "\n[strategy]\n".len(), note);
+                text.insert_str(i + "\n[strategy]\n".len(), &note);
             }
         }
         Ok(text)

@@ -88,12 +88,6 @@ pub struct MotionConfig {
     pub lead_above_rad_s: f32,
     /// Backwards is taken only when it saves at least this much turning, rad.
     pub backward_margin_rad: f32,
-    /// Inside an obstacle's clearance (any obstacle's, the ball's going-round circle too; off
-    /// the walls' bounds) the face that leads is kept. Off by default: on, it lets more goto
-    /// trials past robots settle (3,317 → 3,358 of 3,500), but in matches our robots pushed
-    /// more balls into our own goal (against `chaser`, 22 → 42 own goals in 400 matches;
-    /// host/README.md). T̂ stays the estimate for the face the target would choose.
-    pub keep_face_inside_clearance: bool,
     /// T̂ to a pose (stopping there with a heading).
     pub time_estimate: TimeEstimate,
     /// T̂ to meet a point on the way (no heading, no stop): interception.
@@ -123,7 +117,6 @@ impl Default for MotionConfig {
             turn_decel_rad_s2: 60.0,
             lead_above_rad_s: 1.0,
             backward_margin_rad: 0.35,
-            keep_face_inside_clearance: false,
             time_estimate: TimeEstimate::POSE,
             reach_estimate: TimeEstimate::REACH,
         }
@@ -210,15 +203,6 @@ pub fn drive(
 ) -> Drive {
     let (features, backwards) = chosen_features(cfg, pose, goal);
     let t_hat = estimate_for(cfg, goal.heading).estimate(features);
-    // Inside an obstacle's clearance the way is out of it, whatever the target: the face that
-    // leads is kept. Chosen by the target there, a target square to the way out swapped faces
-    // every few degrees the robot turned, and it turned back and forth on the spot for seconds.
-    let off_wall_box = half_extent - Vec2::splat(robot.radius_m() + cfg.wall_gap_m + OFF_WALL_M);
-    let off_walls = pose.position.abs().cmple(off_wall_box).all();
-    let inside = cfg.keep_face_inside_clearance
-        && off_walls
-        && obstacles.iter().any(|o| (o.centre - pose.position).length() <= o.radius);
-    let backwards = if inside && goal.facing == Facing::Either { pose.reversing } else { backwards };
     // A pose whose approach from behind (section 2.1's clearance c) lies in a wall is met
     // with the other face leading, whose approach lies on the field.
     let backwards = match goal.heading {
@@ -381,10 +365,6 @@ fn cap_turn(cfg: &MotionConfig, half_track_m: f32, wheels: WheelSpeeds, error: f
     WheelSpeeds { left: forward - turn, right: forward + turn }
 }
 
-/// How far inside the walls' bounds a robot must be for its face to be kept inside an
-/// obstacle's clearance, m (squeezed between one and a wall, the other face may be the way out).
-const OFF_WALL_M: f32 = 0.05;
-
 /// The slowest a robot is driven along its heading in the final radius, m/s (slower, stiction
 /// holds the wheels; as [`turn_on_spot`]'s least wheel speed).
 const FINAL_MIN_SPEED_M_S: f32 = 0.03;
@@ -411,34 +391,6 @@ mod tests {
     use super::*;
 
     const FIELD: Vec2 = Vec2::new(1.37, 0.76);
-
-    #[test]
-    fn inside_an_obstacles_clearance_the_face_that_leads_is_kept_when_asked() {
-        // Inside the clearance of an obstacle ahead, the target square to the way out (-x): by
-        // the target alone the back would lead (it points 65° from the target, the front 115°);
-        // inside, each face keeps leading, turning its own way. Off the obstacle the target
-        // chooses, whatever the face was.
-        let cfg = MotionConfig { keep_face_inside_clearance: true, ..MotionConfig::default() };
-        let robot = RobotModel::CMUNITED99;
-        let goal = Goal {
-            target: Vec2::new(0.0, 0.6),
-            heading: None,
-            arrive_in_s: None,
-            facing: Facing::Either,
-            final_stage: false,
-        };
-        let heading = -25f32.to_radians();
-        let ob = [Obstacle { centre: Vec2::new(0.25, 0.0), radius: 0.31, slow_near: true }];
-        let turn = |reversing: bool, obstacles: &[Obstacle]| {
-            let pose = Pose { position: Vec2::ZERO, heading, reversing };
-            let w = drive(&cfg, &robot, pose, &goal, obstacles, FIELD).wheels;
-            (w.right - w.left).signum()
-        };
-        assert_eq!(turn(false, &ob), 1.0, "the front turns left, round to the way out");
-        assert_eq!(turn(true, &ob), -1.0, "the back turns right, round to it");
-        let far = [Obstacle { centre: Vec2::new(0.9, 0.0), ..ob[0] }];
-        assert_eq!(turn(false, &far), turn(true, &far), "off the obstacle, one face by the target");
-    }
 
     #[test]
     fn a_goalie_on_its_line_facing_a_little_out_turns_by_its_error_not_a_quarter_turn() {
