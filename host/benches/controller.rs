@@ -32,6 +32,7 @@ fn benches(c: &mut Criterion) {
             centre: Vec2::new(-1.1 + 0.24 * i as f32, 0.35 * ((i as f32) * 1.7).sin()),
             radius: 2.0 * robot.radius_m() + cfg.obstacle_clearance_m,
             slow_near: true,
+            untouchable: true,
         })
         .collect();
     let goals: Vec<Goal> = (0..5)

@@ -609,23 +609,26 @@ impl Brain {
     /// opponent is at must still be won; and so are teammates within [`CONTEST_NEAR_BALL_M`] of
     /// the ball: one standing by the place behind the ball must not keep the shooter from it (a
     /// defender covering there kept one circling for a whole match). Teammates further off are
-    /// steered round as always.
-    fn obstacles(&self, id: u8, contest: bool) -> heapless::Vec<Obstacle, MAX_OBSTACLES> {
+    /// steered round as always. On a task `given` to the robot (by [`Brain::set_task`]) every
+    /// robot is one it never drives into (the touch guard); the strategy's robots defend body to
+    /// body (kept off every robot by the guard, the team's margin over cmu97 on the tuning seeds
+    /// read +0.46 goals a match against +0.86).
+    fn obstacles(&self, id: u8, contest: bool, given: bool) -> heapless::Vec<Obstacle, MAX_OBSTACLES> {
         let radius = 2.0 * self.config.robot.radius_m() + self.config.motion.obstacle_clearance_m;
         let touching = 2.0 * self.config.robot.half_size_m;
         let near_ball = |p: Vec2| self.world.ball.is_some_and(|b| (b - p).length() < CONTEST_NEAR_BALL_M);
         let ours = self.world.ours.iter().filter(|o| o.id != id).map(|o| {
             if contest && near_ball(o.position) {
-                Obstacle { centre: o.position, radius: touching, slow_near: false }
+                Obstacle { centre: o.position, radius: touching, slow_near: false, untouchable: false }
             } else {
-                Obstacle { centre: o.position, radius, slow_near: true }
+                Obstacle { centre: o.position, radius, slow_near: true, untouchable: given }
             }
         });
         let theirs = self.world.theirs.iter().map(|&centre| {
             if contest {
-                Obstacle { centre, radius: touching, slow_near: false }
+                Obstacle { centre, radius: touching, slow_near: false, untouchable: false }
             } else {
-                Obstacle { centre, radius, slow_near: true }
+                Obstacle { centre, radius, slow_near: true, untouchable: given }
             }
         });
         ours.chain(theirs)
@@ -659,7 +662,7 @@ impl Brain {
         let keeper =
             c.strategy.goalkeeper.contests_opponents && self.team.role(r.id) == Some(Role::Goalkeeper);
         let contest = !report && (keeper || matches!(slot.task, Task::Shoot { .. }));
-        let mut obstacles = self.obstacles(r.id, contest);
+        let mut obstacles = self.obstacles(r.id, contest, slot.assigned);
         let ball = self.play_ball();
         // The teammates a kick must not hit: all but this robot and the one a shot is aimed at
         // (a pass's receiver).

@@ -22,6 +22,11 @@ pub struct Obstacle {
     /// Whether the robot slows down near it (robots, which it must not touch; not the ball,
     /// which it only goes round).
     pub slow_near: bool,
+    /// Whether the robot never drives into it: near touching, its speed towards it is capped
+    /// (`MotionConfig::touch_guard_m`). Teammates, and the robots a goto given to the robot
+    /// passes; not the opponents a strategy's robot blocks or marks (defending is done body to
+    /// body), nor the ball.
+    pub untouchable: bool,
 }
 
 /// The box the robot's centre keeps inside, m: the walls less the robot's reach at its heading
@@ -175,13 +180,13 @@ mod tests {
 
     #[test]
     fn a_clear_path_is_left_alone() {
-        let o = [Obstacle { centre: Vec2::new(0.5, 0.5), radius: 0.2, slow_near: true }];
+        let o = [Obstacle { centre: Vec2::new(0.5, 0.5), radius: 0.2, slow_near: true, untouchable: true }];
         assert_eq!(avoid(Vec2::ZERO, 0.0, 0.0, 1.0, &o, Bounds::inside(FIELD, 0.1)), 0.0);
     }
 
     #[test]
     fn a_blocked_path_turns_tangent_on_the_nearer_side() {
-        let o = [Obstacle { centre: Vec2::new(0.5, 0.05), radius: 0.2, slow_near: true }];
+        let o = [Obstacle { centre: Vec2::new(0.5, 0.05), radius: 0.2, slow_near: true, untouchable: true }];
         let d = avoid(Vec2::ZERO, 0.0, 0.0, 1.0, &o, Bounds::inside(FIELD, 0.1));
         // The obstacle sits a little left of the line: pass it on the right.
         let expect = 0.05f32.atan2(0.5) - (0.2 / 0.5025f32).asin();
@@ -195,7 +200,7 @@ mod tests {
         // The obstacle sits a little below the line, so the nearer tangent passes above it; but
         // its clearance reaches past the bounds there (0.43 + 0.31 > 0.623): the way is below.
         let bounds = Bounds::inside(FIELD, 0.137);
-        let o = [Obstacle { centre: Vec2::new(0.5, 0.43), radius: 0.31, slow_near: true }];
+        let o = [Obstacle { centre: Vec2::new(0.5, 0.43), radius: 0.31, slow_near: true, untouchable: true }];
         let d = avoid(Vec2::new(0.0, 0.45), 0.0, 0.0, 1.0, &o, bounds);
         assert!(d < -0.3, "{d}");
     }
@@ -207,7 +212,7 @@ mod tests {
         // straight out instead, less the part into the wall.
         let bounds = Bounds::inside(FIELD, 0.137);
         let (p, centre) = (Vec2::new(0.0, 0.623), Vec2::new(-0.1, 0.45));
-        let o = [Obstacle { centre, radius: 0.31, slow_near: true }];
+        let o = [Obstacle { centre, radius: 0.31, slow_near: true, untouchable: true }];
         let d = avoid(p, core::f32::consts::PI, core::f32::consts::PI, 1.0, &o, bounds);
         assert!(Vec2::new(d.cos(), d.sin()).dot(centre - p) <= 1e-6, "{d}");
         assert!(d.abs() < 1e-4, "{d}");

@@ -52,6 +52,15 @@ pub struct MotionConfig {
     pub near_obstacle_speed_m_s: f32,
     /// … and 1/s.
     pub near_obstacle_gain: f32,
+    /// Within this of touching a robot it keeps off (an obstacle that slows it) at any pair of
+    /// headings (centres twice the half diagonal apart: beyond it no turn brings two such
+    /// squares together), the robot's speed towards that robot's centre is capped by
+    /// [`MotionConfig::touch_guard_gain_per_s`] times what is left of it, short of
+    /// [`TOUCH_GUARD_STOP_M`]; turning is left alone. (Squeezed between a wall and a robot, the
+    /// avoidance's way out of a clearance brought corners together in 2 of 500 trials.) m …
+    pub touch_guard_m: f32,
+    /// … and 1/s.
+    pub touch_guard_gain_per_s: f32,
     /// The robot's body is kept this far off the walls at whatever heading it has, m.
     pub wall_gap_m: f32,
     /// A robot at the walls' bounds facing out of them turns on the spot first: by the error
@@ -105,6 +114,8 @@ impl Default for MotionConfig {
             obstacle_clearance_m: 0.10,
             near_obstacle_speed_m_s: 0.5,
             near_obstacle_gain: 1.5,
+            touch_guard_m: 0.06,
+            touch_guard_gain_per_s: 4.0,
             wall_gap_m: 0.01,
             wall_turn_exact_rad: core::f32::consts::FRAC_PI_4,
             direct_within_m: 0.04,
@@ -219,13 +230,45 @@ pub fn drive(
         }
         _ => backwards,
     };
-    if backwards {
+    let d = if backwards {
         let (turned, turned_goal) = turn_round(pose, goal);
         let d = drive_forward(cfg, robot, turned, &turned_goal, obstacles, half_extent);
-        let w = WheelSpeeds { left: -d.wheels.right, right: -d.wheels.left };
-        return Drive { wheels: w, t_hat, ..d };
+        Drive { wheels: WheelSpeeds { left: -d.wheels.right, right: -d.wheels.left }, ..d }
+    } else {
+        drive_forward(cfg, robot, pose, goal, obstacles, half_extent)
+    };
+    Drive { t_hat, wheels: touch_guard(cfg, robot, pose, d.wheels, obstacles), ..d }
+}
+
+/// The speed towards a robot it keeps off is brought to nothing this far before the two could
+/// touch, m (the latency and the deceleration take up a little of it).
+pub const TOUCH_GUARD_STOP_M: f32 = 0.005;
+
+/// `wheels` with the driving (not the turn) slowed so that the speed towards any robot kept
+/// off within [`MotionConfig::touch_guard_m`] of touching it is at most
+/// [`MotionConfig::touch_guard_gain_per_s`] times the gap left.
+fn touch_guard(
+    cfg: &MotionConfig,
+    robot: &RobotModel,
+    pose: Pose,
+    wheels: WheelSpeeds,
+    obstacles: &[Obstacle],
+) -> WheelSpeeds {
+    let v = 0.5 * (wheels.left + wheels.right);
+    let u = Vec2::new(pose.heading.cos(), pose.heading.sin()) * v.signum();
+    let touch = 2.0 * robot.radius_m();
+    let mut speed = v.abs();
+    for o in obstacles.iter().filter(|o| o.untouchable) {
+        let to = o.centre - pose.position;
+        let d = to.length();
+        let closing = u.dot(to) / d.max(1e-6);
+        if d < touch + cfg.touch_guard_m && closing > 0.0 {
+            let cap = cfg.touch_guard_gain_per_s * (d - touch - TOUCH_GUARD_STOP_M).max(0.0) / closing;
+            speed = speed.min(cap);
+        }
     }
-    Drive { t_hat, ..drive_forward(cfg, robot, pose, goal, obstacles, half_extent) }
+    let dv = v - speed.copysign(v);
+    WheelSpeeds { left: wheels.left - dv, right: wheels.right - dv }
 }
 
 /// The robot turned round (its back as its front) and the goal as that robot sees it.
@@ -391,6 +434,36 @@ mod tests {
     use super::*;
 
     const FIELD: Vec2 = Vec2::new(1.37, 0.76);
+
+    #[test]
+    fn a_robot_a_corner_off_another_does_not_drive_into_it_but_turns_and_leaves() {
+        let cfg = MotionConfig::default();
+        let robot = RobotModel::CMUNITED99;
+        let touch = 2.0 * robot.radius_m();
+        let other = Vec2::new(0.0, 0.0);
+        let kept_off =
+            |untouchable| [Obstacle { centre: other, radius: touch + 0.1, slow_near: true, untouchable }];
+        // Driving straight at it, 2 cm short of where corners could meet: the speed towards it
+        // is at most the gain times the gap left.
+        let p = Vec2::new(-(touch + 0.02), 0.0);
+        let pose = Pose { position: p, heading: 0.0, reversing: false };
+        let wheels = WheelSpeeds { left: 0.4, right: 0.6 };
+        let w = touch_guard(&cfg, &robot, pose, wheels, &kept_off(true));
+        let cap = cfg.touch_guard_gain_per_s * (0.02 - TOUCH_GUARD_STOP_M);
+        assert!((0.5 * (w.left + w.right) - cap).abs() < 1e-5, "{w:?} against {cap}");
+        assert!(((w.right - w.left) - 0.2).abs() < 1e-5, "the turn is kept: {w:?}");
+        // Touching distance: no driving towards it at all; away (backing off) is left alone,
+        // and so is a robot it does not keep off (the ball, an opponent it contests).
+        let at = Pose { position: Vec2::new(-touch, 0.0), ..pose };
+        let w = touch_guard(&cfg, &robot, at, wheels, &kept_off(true));
+        assert!((w.left + w.right).abs() < 1e-5, "{w:?}");
+        let back = WheelSpeeds { left: -0.6, right: -0.4 };
+        assert_eq!(touch_guard(&cfg, &robot, at, back, &kept_off(true)), back);
+        assert_eq!(touch_guard(&cfg, &robot, at, wheels, &kept_off(false)), wheels);
+        // Beyond the guard nothing changes.
+        let far = Pose { position: Vec2::new(-(touch + cfg.touch_guard_m + 0.01), 0.0), ..pose };
+        assert_eq!(touch_guard(&cfg, &robot, far, wheels, &kept_off(true)), wheels);
+    }
 
     #[test]
     fn a_goalie_on_its_line_facing_a_little_out_turns_by_its_error_not_a_quarter_turn() {

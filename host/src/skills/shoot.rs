@@ -391,7 +391,12 @@ fn steer(
 /// and [`ShootConfig::ball_clearance_m`] off (a robot turning beside it would sweep it with a
 /// corner).
 pub fn ball_obstacle(cx: &Context, cfg: &ShootConfig, ball: Vec2) -> Obstacle {
-    Obstacle { centre: ball, radius: cx.corner_reach_m() + cfg.ball_clearance_m, slow_near: false }
+    Obstacle {
+        centre: ball,
+        radius: cx.corner_reach_m() + cfg.ball_clearance_m,
+        slow_near: false,
+        untouchable: false,
+    }
 }
 
 /// A robot upfield of the ball (the ball between it and our goal) already inside
