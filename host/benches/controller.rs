@@ -11,6 +11,7 @@ use host::{
     control::{
         avoidance::Obstacle,
         motion::{self, Facing, Goal, MotionConfig, Pose},
+        path,
     },
     geom::Vec2,
 };
@@ -48,6 +49,18 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             for (p, g) in robots.iter().zip(&goals) {
                 black_box(motion::drive(&cfg, &robot, black_box(*p), g, &obstacles, half));
+            }
+        })
+    });
+    // A goto given to the robot plans its way round the obstacles first (`control::path`).
+    let (lo, hi) = (
+        -half + Vec2::splat(robot.radius_m() + cfg.wall_gap_m),
+        half - Vec2::splat(robot.radius_m() + cfg.wall_gap_m),
+    );
+    c.bench_function("path plan, 5 robots among 10 obstacles", |b| {
+        b.iter(|| {
+            for (p, g) in robots.iter().zip(&goals) {
+                black_box(path::plan(black_box(p.position), g.target, &obstacles, lo, hi, 0.03));
             }
         })
     });

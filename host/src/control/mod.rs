@@ -5,5 +5,6 @@ pub mod diff_drive;
 pub mod facing;
 pub mod interception;
 pub mod motion;
+pub mod path;
 pub mod target_pose;
 pub mod time_estimate;

@@ -6,6 +6,7 @@ use crate::{
     control::{
         avoidance::Obstacle,
         motion::{Facing, Goal, Pose},
+        path::{self, Way},
     },
     geom::{Vec2, body_extent},
 };
@@ -27,6 +28,11 @@ pub struct GotoConfig {
     /// corner reach and the ball's radius and this, m: a turn beside the ball would sweep it
     /// (where a goalkeeper or a defender stands, into our goal).
     pub final_ball_gap_m: f32,
+    /// A pose given to the robot is driven to along a way planned round the obstacles
+    /// ([`crate::control::path`]); off, the avoidance alone steers it.
+    pub plan_way: bool,
+    /// The planned way's corners are this far outside the obstacles' clearances, m.
+    pub path_gap_m: f32,
 }
 
 impl Default for GotoConfig {
@@ -36,6 +42,8 @@ impl Default for GotoConfig {
             hold_distance_m: 0.02,
             hold_heading_rad: 8f32.to_radians(),
             final_ball_gap_m: 0.05,
+            plan_way: true,
+            path_gap_m: 0.03,
         }
     }
 }
@@ -81,6 +89,18 @@ pub fn goto(
     let final_stage = settle && ball.is_none_or(|b| (b - pose.position).length() > clear);
     let goal =
         Goal { target, heading: Some(heading), arrive_in_s: None, facing: Facing::Either, final_stage };
+    // (Only a pose given to the robot: the strategy's are steered by the avoidance alone.)
+    let way = if settle && cfg.plan_way {
+        let reach = cx.robot.radius_m() + cx.motion.wall_gap_m;
+        let half = cx.half_extent - Vec2::splat(reach);
+        path::plan(pose.position, target, obstacles, -half, half, cfg.path_gap_m)
+    } else {
+        Way::Direct
+    };
+    let goal = match way {
+        Way::Via { corner, .. } => Goal { target: corner, heading: None, final_stage: false, ..goal },
+        Way::Direct | Way::Unreachable => goal,
+    };
     let d = crate::control::motion::drive(cx.motion, cx.robot, pose, &goal, obstacles, cx.half_extent);
-    (Action::drive(d.wheels), d.arrived)
+    (Action::drive(d.wheels), d.arrived && !matches!(way, Way::Via { .. }))
 }
