@@ -53,14 +53,42 @@ fn benches(c: &mut Criterion) {
         })
     });
     // A goto given to the robot plans its way round the obstacles first (`control::path`).
-    let (lo, hi) = (
-        -half + Vec2::splat(robot.radius_m() + cfg.wall_gap_m),
-        half - Vec2::splat(robot.radius_m() + cfg.wall_gap_m),
-    );
+    // Among the ten robots above, whose clearances overlap in a row across the field, no way
+    // is found (four) or none is needed (one): the search's worst case, its side of the row
+    // searched whole.
+    let reach = Vec2::splat(robot.radius_m() + cfg.wall_gap_m);
+    let (lo, hi) = (-half + reach, half - reach);
     c.bench_function("path plan, 5 robots among 10 obstacles", |b| {
         b.iter(|| {
             for (p, g) in robots.iter().zip(&goals) {
                 black_box(path::plan(black_box(p.position), g.target, &obstacles, lo, hi, 0.03));
+            }
+        })
+    });
+    // Five robots, each with three robots on its way (as the goto trials have them): every one
+    // plans a way round (checked).
+    let radius = 2.0 * robot.radius_m() + cfg.obstacle_clearance_m;
+    let ways: Vec<(Vec2, Vec2, Vec<Obstacle>)> = (0..5)
+        .map(|i| {
+            let y = -0.3 + 0.15 * i as f32;
+            let (from, to) = (Vec2::new(-1.0, y), Vec2::new(1.0, y));
+            let on_way = (0..3)
+                .map(|k| {
+                    let centre = Vec2::new(-0.5 + 0.5 * k as f32, y + 0.03 * (k as f32 - 1.0));
+                    Obstacle { centre, radius, slow_near: true, untouchable: true }
+                })
+                .collect();
+            (from, to, on_way)
+        })
+        .collect();
+    for (from, to, on_way) in &ways {
+        let way = path::plan(*from, *to, on_way, lo, hi, 0.03);
+        assert!(matches!(way, path::Way::Via { .. }), "{from} to {to}: {way:?}");
+    }
+    c.bench_function("path plan, 5 robots each past 3 robots on its way", |b| {
+        b.iter(|| {
+            for (from, to, on_way) in &ways {
+                black_box(path::plan(black_box(*from), *to, on_way, lo, hi, 0.03));
             }
         })
     });

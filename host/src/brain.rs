@@ -691,7 +691,9 @@ impl Brain {
             opponents: &self.world.theirs,
         };
         // A cover is a goto that keeps off the ball from its upfield side (never pushing it
-        // towards our goal).
+        // towards our goal); already within a corner's reach of it there, it backs straight off
+        // (turning out of the ball's circle, a cover swept it into our goal with a corner).
+        let mut backing = None;
         let task = match slot.task {
             Task::Cover { target, heading } => {
                 if let Some(b) = ball
@@ -699,6 +701,9 @@ impl Brain {
                 {
                     // Kept a corner's reach off: turning on the spot beside it never sweeps it.
                     let _ = obstacles.push(skills::shoot::ball_obstacle(&cx, &c.skills.shoot, b));
+                    // (Backing off, it is still kept from driving into an untouchable robot.)
+                    backing = skills::shoot::back_off(&cx, &c.skills.shoot, pose, b)
+                        .map(|w| motion::touch_guard(&c.motion, &c.robot, pose, w, &obstacles));
                 }
                 Task::Goto { target, heading }
             }
@@ -807,6 +812,7 @@ impl Brain {
                 None => (Action::STILL, slot.t_star, slot.task, None),
             },
         };
+        let action = backing.map_or(action, Action::drive);
         // The strategy's robots kick a ball that comes onto their kicker whatever they are doing,
         // when the kick is safe.
         let action = match (action.kick, ball) {
@@ -882,6 +888,27 @@ mod tests {
         assert!(unnamed.len() == 1 && unnamed[0] != 4, "unnamed: one near our goal, by T-hat: {unnamed:?}");
         assert_eq!(named(4), vec![4], "named: that one, wherever it is");
         assert_eq!(named(9), unnamed, "an id we do not have changes nothing");
+    }
+
+    #[test]
+    fn a_cover_by_the_ball_on_its_upfield_side_backs_straight_off_without_turning() {
+        // Our robot facing up the field (+x, which we attack), the ball 9 cm behind it, on the
+        // side of our goal; its cover target far up the field behind the ball's circle: turning
+        // out of the circle would sweep the ball towards our goal with a corner.
+        let frame = |t: f64| {
+            let mut f = DetectionFrame::empty(0, t);
+            f.push_robot(RobotDetection::new(TeamColor::Yellow, 0.0, 0.0, Some(0), Some(0.3)));
+            f.set_ball(proto::msg::BallDetection { x_m: -0.09, y_m: 0.02, confidence: 1.0 });
+            f
+        };
+        let mut b = Brain::default();
+        assert!(b.set_task(0, Task::Cover { target: Vec2::new(0.8, -0.5), heading: 0.0 }));
+        let mut c = None;
+        for i in 0..10 {
+            c = Some(b.tick(&frame(f64::from(i) / 60.0), &GameState::RUNNING).commands.commands()[0]);
+        }
+        let c = c.expect("ticks");
+        assert!(c.left_m_s > 0.05 && (c.left_m_s - c.right_m_s).abs() < 1e-3, "straight on, away: {c:?}");
     }
 
     #[test]

@@ -253,7 +253,7 @@ fn ctrl_c_ends_play_with_its_log_closed_whole() {
 #[test]
 fn a_logged_match_replays_with_no_difference_and_a_change_is_caught_where_it_starts() {
     let path = scratch("replay");
-    let (frames, _) = play_logged(&path, 4.0);
+    let (frames, _) = play_logged(&path, 6.0);
     let log = LoggedMatch::read(&path).expect("the log reads back");
     assert_eq!(log.cut_short, None);
     assert_eq!(log.ticks.len(), frames);

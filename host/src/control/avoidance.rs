@@ -23,9 +23,9 @@ pub struct Obstacle {
     /// which it only goes round).
     pub slow_near: bool,
     /// Whether the robot never drives into it: near touching, its speed towards it is capped
-    /// (`MotionConfig::touch_guard_m`). Teammates, and the robots a goto given to the robot
-    /// passes; not the opponents a strategy's robot blocks or marks (defending is done body to
-    /// body), nor the ball.
+    /// (`MotionConfig::touch_guard_m`). Every robot kept off (not contested) by a robot on a
+    /// task given to it; none for the strategy's robots (defending is done body to body); never
+    /// the ball.
     pub untouchable: bool,
 }
 

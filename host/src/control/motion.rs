@@ -52,7 +52,7 @@ pub struct MotionConfig {
     pub near_obstacle_speed_m_s: f32,
     /// … and 1/s.
     pub near_obstacle_gain: f32,
-    /// Within this of touching a robot it keeps off (an obstacle that slows it) at any pair of
+    /// Within this of touching an `untouchable` obstacle (a robot) at any pair of
     /// headings (centres twice the half diagonal apart: beyond it no turn brings two such
     /// squares together), the robot's speed towards that robot's centre is capped by
     /// [`MotionConfig::touch_guard_gain_per_s`] times what is left of it, short of
@@ -244,10 +244,10 @@ pub fn drive(
 /// touch, m (the latency and the deceleration take up a little of it).
 pub const TOUCH_GUARD_STOP_M: f32 = 0.005;
 
-/// `wheels` with the driving (not the turn) slowed so that the speed towards any robot kept
-/// off within [`MotionConfig::touch_guard_m`] of touching it is at most
+/// `wheels` with the driving (not the turn) slowed so that the speed towards any `untouchable`
+/// obstacle within [`MotionConfig::touch_guard_m`] of touching it is at most
 /// [`MotionConfig::touch_guard_gain_per_s`] times the gap left.
-fn touch_guard(
+pub fn touch_guard(
     cfg: &MotionConfig,
     robot: &RobotModel,
     pose: Pose,
@@ -261,7 +261,8 @@ fn touch_guard(
     for o in obstacles.iter().filter(|o| o.untouchable) {
         let to = o.centre - pose.position;
         let d = to.length();
-        let closing = u.dot(to) / d.max(1e-6);
+        // (Centres on top of each other: every way is towards it.)
+        let closing = if d > 1e-6 { u.dot(to) / d } else { 1.0 };
         if d < touch + cfg.touch_guard_m && closing > 0.0 {
             let cap = cfg.touch_guard_gain_per_s * (d - touch - TOUCH_GUARD_STOP_M).max(0.0) / closing;
             speed = speed.min(cap);

@@ -28,7 +28,7 @@ pub enum Way {
         /// The whole path's length, m.
         length_m: f32,
     },
-    /// No way round inside the bounds: the target cannot be reached past these obstacles.
+    /// No way found round the obstacles inside the bounds (through the octagons' corners).
     Unreachable,
 }
 
@@ -40,20 +40,26 @@ fn segment_distance_squared(c: Vec2, a: Vec2, b: Vec2) -> f32 {
     (a + ab * s - c).length_squared()
 }
 
-/// Whether the segment `a`–`b` keeps out of every obstacle's clearance, not counting the ones
-/// an end is already inside (a robot inside a clearance may leave it; a target moved onto one's
-/// edge may be reached).
+/// Whether the segment `a`–`b` keeps out of every obstacle's clearance. An end already inside
+/// one (a robot inside a clearance, a target moved onto its edge) may leave or enter it, but
+/// the segment never comes nearer its centre than that end is: nothing passes through a body.
 fn clear(a: Vec2, b: Vec2, obstacles: &[Obstacle]) -> bool {
     obstacles.iter().all(|o| {
-        let r2 = o.radius * o.radius;
-        (a - o.centre).length_squared() < r2
-            || (b - o.centre).length_squared() < r2
-            || segment_distance_squared(o.centre, a, b) >= r2
+        let limit =
+            (o.radius * o.radius).min((a - o.centre).length_squared()).min((b - o.centre).length_squared());
+        segment_distance_squared(o.centre, a, b) >= limit - 1e-6
     })
 }
 
-/// The way from `from` to `to` past `obstacles`, the robot's centre kept inside the box
-/// `lo`..`hi` (the walls less the robot's reach), each corner `gap` (m) outside a clearance.
+/// A first corner nearer the robot than this is passed for the next one, m: a robot stopped
+/// a few millimetres short of a corner (arrived, as a point without a heading) was planned back
+/// to the same corner.
+pub const CORNER_REACHED_M: f32 = 0.05;
+
+/// The way from `from` to `to` past `obstacles` (at most [`MAX_OBSTACLES`]; the corners of any
+/// more are left out, though they are still kept clear of), the robot's centre kept inside the
+/// box `lo`..`hi` (the walls less the robot's reach), each corner `gap` (m) outside a
+/// clearance (the ways between corners keep only the clearances).
 pub fn plan(from: Vec2, to: Vec2, obstacles: &[Obstacle], lo: Vec2, hi: Vec2, gap: f32) -> Way {
     if clear(from, to, obstacles) {
         return Way::Direct;
@@ -73,8 +79,8 @@ pub fn plan(from: Vec2, to: Vec2, obstacles: &[Obstacle], lo: Vec2, hi: Vec2, ga
             }
         }
     }
-    // Dijkstra from the robot (node 0) to the target (node 1), the edges tested as nodes are
-    // settled (A* with the straight distance to the target as its estimate).
+    // A* from the robot (node 0) to the target (node 1), the straight distance to the target
+    // its estimate, the edges tested as nodes are settled.
     let n = nodes.len();
     let mut cost = [f32::INFINITY; MAX_NODES];
     let mut came = [usize::MAX; MAX_NODES];
@@ -104,12 +110,14 @@ pub fn plan(from: Vec2, to: Vec2, obstacles: &[Obstacle], lo: Vec2, hi: Vec2, ga
             }
         }
     }
-    // Back from the target to the node after the robot.
-    let mut k = 1;
+    // Back from the target to the node after the robot, and the one after that.
+    let (mut k, mut after) = (1, 1);
     while came[k] != 0 {
+        after = k;
         k = came[k];
     }
-    Way::Via { corner: nodes[k], length_m: cost[1] }
+    let corner = if (nodes[k] - from).length() < CORNER_REACHED_M { nodes[after] } else { nodes[k] };
+    Way::Via { corner, length_m: cost[1] }
 }
 
 #[cfg(test)]
@@ -160,11 +168,25 @@ mod tests {
             robot(Vec2::new(hi.x - 0.3, hi.y - 0.3)),
         ];
         assert_eq!(plan(Vec2::ZERO, to, &wall, lo, hi, 0.03), Way::Unreachable);
-        // A robot starting inside a clearance may leave it.
-        let from = Vec2::new(0.1, 0.0);
-        assert!(matches!(
-            plan(from, Vec2::new(-0.8, 0.3), &[robot(Vec2::ZERO)], lo, hi, 0.03),
-            Way::Direct | Way::Via { .. }
-        ));
+    }
+
+    #[test]
+    fn a_robot_inside_a_clearance_leaves_it_but_never_through_the_body() {
+        let (lo, hi) = (-HALF + Vec2::splat(0.12), HALF - Vec2::splat(0.12));
+        let o = robot(Vec2::ZERO);
+        // Leaving away from the obstacle: straight.
+        assert_eq!(plan(Vec2::new(0.25, 0.0), Vec2::new(0.9, 0.1), &[o], lo, hi, 0.03), Way::Direct);
+        // The target on the far side: round, on the side it starts (above the line), not
+        // through the body.
+        let Way::Via { corner, .. } = plan(Vec2::new(-0.25, 0.02), Vec2::new(0.8, 0.0), &[o], lo, hi, 0.03)
+        else {
+            panic!("a way round")
+        };
+        assert!(corner.y > 0.2, "{corner}");
+        // A target moved onto the clearance's edge, a hair inside, is entered from its side but
+        // not reached through the body from the far side.
+        let edge = Vec2::new(0.312 - 1e-6, 0.0);
+        assert_eq!(plan(Vec2::new(0.8, 0.0), edge, &[o], lo, hi, 0.03), Way::Direct);
+        assert!(matches!(plan(Vec2::new(-0.8, 0.0), edge, &[o], lo, hi, 0.03), Way::Via { .. }));
     }
 }
