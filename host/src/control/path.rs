@@ -21,12 +21,10 @@ const MAX_NODES: usize = 2 + SIDES * MAX_OBSTACLES;
 pub enum Way {
     /// Nothing in the way: straight to the target.
     Direct,
-    /// The path's first corner, and its length from the robot to the target, m.
+    /// The path's first corner: steer there first.
     Via {
         /// The corner, m.
         corner: Vec2,
-        /// The whole path's length, m.
-        length_m: f32,
     },
     /// No way found round the obstacles inside the bounds (through the octagons' corners).
     Unreachable,
@@ -117,7 +115,7 @@ pub fn plan(from: Vec2, to: Vec2, obstacles: &[Obstacle], lo: Vec2, hi: Vec2, ga
         k = came[k];
     }
     let corner = if (nodes[k] - from).length() < CORNER_REACHED_M { nodes[after] } else { nodes[k] };
-    Way::Via { corner, length_m: cost[1] }
+    Way::Via { corner }
 }
 
 #[cfg(test)]
@@ -137,12 +135,12 @@ mod tests {
         let to = Vec2::new(0.8, 0.0);
         assert_eq!(plan(from, to, &[robot(Vec2::new(0.0, 0.5))], lo, hi, 0.03), Way::Direct);
         // A robot a little above the straight way: round it below.
-        let Way::Via { corner, length_m } = plan(from, to, &[robot(Vec2::new(0.0, 0.05))], lo, hi, 0.03)
-        else {
+        let Way::Via { corner } = plan(from, to, &[robot(Vec2::new(0.0, 0.05))], lo, hi, 0.03) else {
             panic!("a way round")
         };
         assert!(corner.y < 0.0, "{corner}");
-        assert!(length_m > 1.6 && length_m < 2.0, "{length_m}");
+        // The corner is on the octagon round the clearance, beside the robot, not far off.
+        assert!(corner.x.abs() < 0.35 && corner.y > -0.45, "{corner}");
     }
 
     #[test]
