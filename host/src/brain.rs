@@ -19,7 +19,7 @@ use crate::{
     },
     filter::ball::Trajectory,
     geom::{FieldGeometry, RobotModel, Vec2, wrap},
-    skills::{self, Action, Context, SkillsConfig},
+    skills::{self, Action, Context, SkillsConfig, goto::Settle},
     strategy::{Plans, Scene, StrategyConfig, Team, Variant, restart::Restart, roles::Role},
     world::{RobotBelief, WorldConfig, WorldModel},
 };
@@ -659,9 +659,10 @@ impl Brain {
         // A robot going for the ball, and the goalkeeper (opponents crowd our goal mouth: kept
         // off by a robot's clearance it froze short of its post while they walked the ball
         // in), keep off others only as far as bodies touching.
-        let keeper =
-            c.strategy.goalkeeper.contests_opponents && self.team.role(r.id) == Some(Role::Goalkeeper);
-        let contest = !report && (keeper || matches!(slot.task, Task::Shoot { .. }));
+        let keeper = !slot.assigned && self.team.role(r.id) == Some(Role::Goalkeeper);
+        let contest = !report
+            && ((keeper && c.strategy.goalkeeper.contests_opponents)
+                || matches!(slot.task, Task::Shoot { .. }));
         let mut obstacles = self.obstacles(r.id, contest, slot.assigned);
         let ball = self.play_ball();
         // The teammates a kick must not hit: all but this robot and the one a shot is aimed at
@@ -734,9 +735,16 @@ impl Brain {
                     heading,
                     &obstacles,
                     ball,
-                    // (Only a pose given by `set_task`: the strategy's move every tick, and a
-                    // robot of the strategy's keeps its last one while the ball is hidden.)
-                    slot.assigned,
+                    // (A pose given by `set_task` is settled at; the strategy's move every
+                    // tick, and a robot of the strategy's keeps its last one while the ball is
+                    // hidden.)
+                    if slot.assigned {
+                        Settle::Pose
+                    } else if keeper {
+                        Settle::Heading
+                    } else {
+                        Settle::Free
+                    },
                     slot.holding,
                 );
                 let adjusted = if used == target {

@@ -63,11 +63,25 @@ pub fn reachable(cx: &Context, cfg: &GotoConfig, target: Vec2, heading: f32, obs
     t
 }
 
+/// How a [`goto`] ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Settle {
+    /// Steered by the avoidance alone, no final stage: the strategy's poses, which move every
+    /// tick.
+    Free,
+    /// The final stage (turned to the heading on the spot, then along it) when the ball is
+    /// clear, no planned way: the goalkeeper's, whose poses lie on its line with the heading
+    /// along it (facing upfield there, it could not follow a ball along the line).
+    Heading,
+    /// The final stage when the ball is clear, along a way planned round the obstacles: a pose
+    /// given to the robot.
+    Pose,
+}
+
 /// Drives to `target` (already made reachable) with `heading`, leading with either face, the
-/// ball (when seen) at `ball`. A pose to `settle` at (one given to the robot, not the
-/// strategy's, which moves every tick) ends with the final stage when the ball is clear. A
-/// robot `holding` (arrived on an earlier tick) stands still while it is within the hold
-/// distance and angle. Returns the action and whether the robot is holding now.
+/// ball (when seen) at `ball`, ending as `settle` says. A robot `holding` (arrived on an
+/// earlier tick) stands still while it is within the hold distance and angle. Returns the
+/// action and whether the robot is holding now.
 #[allow(clippy::too_many_arguments)]
 pub fn goto(
     cx: &Context,
@@ -77,7 +91,7 @@ pub fn goto(
     heading: f32,
     obstacles: &[Obstacle],
     ball: Option<Vec2>,
-    settle: bool,
+    settle: Settle,
     holding: bool,
 ) -> (Action, bool) {
     let off = (pose.position - target).length();
@@ -86,11 +100,10 @@ pub fn goto(
         return (Action::STILL, true);
     }
     let clear = cx.corner_reach_m() + cfg.final_ball_gap_m;
-    let final_stage = settle && ball.is_none_or(|b| (b - pose.position).length() > clear);
+    let final_stage = settle != Settle::Free && ball.is_none_or(|b| (b - pose.position).length() > clear);
     let goal =
         Goal { target, heading: Some(heading), arrive_in_s: None, facing: Facing::Either, final_stage };
-    // (Only a pose given to the robot: the strategy's are steered by the avoidance alone.)
-    let way = if settle && cfg.plan_way {
+    let way = if settle == Settle::Pose && cfg.plan_way {
         let reach = cx.robot.radius_m() + cx.motion.wall_gap_m;
         let half = cx.half_extent - Vec2::splat(reach);
         path::plan(pose.position, target, obstacles, -half, half, cfg.path_gap_m)
@@ -103,4 +116,39 @@ pub fn goto(
     };
     let d = crate::control::motion::drive(cx.motion, cx.robot, pose, &goal, obstacles, cx.half_extent);
     (Action::drive(d.wheels), d.arrived && !matches!(way, Way::Via { .. }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_goalie_a_little_off_its_spot_ends_on_it_heading_along_its_line() {
+        // The goalie on its line by the end wall, 2 cm along it from its spot, facing upfield
+        // (as after a clearance); its heading there is along the line. Driven there freely it
+        // ends 2 cm out in front of its line facing 75 degrees off it, and could not follow a
+        // ball along the line; settling the heading, it turns along the line and drives along it.
+        super::super::with_context(|cx, skills| {
+            let (target, along) = (Vec2::new(-1.285, -0.25), -core::f32::consts::FRAC_PI_2);
+            let ball = Some(Vec2::new(0.5, 0.3));
+            let mut pose =
+                Pose { position: target + Vec2::new(-0.003, 0.02), heading: 0.0, reversing: false };
+            let mut holding = false;
+            // Two seconds of ticks, the wheels taken as commanded (a unicycle).
+            for _ in 0..120 {
+                let (a, h) = goto(cx, &skills.goto, pose, target, along, &[], ball, Settle::Heading, holding);
+                holding = h;
+                let v = 0.5 * (a.wheels.left + a.wheels.right);
+                let w = 0.5 * (a.wheels.right - a.wheels.left) / cx.robot.half_track_m;
+                let dt = 1.0 / 60.0;
+                pose.position += Vec2::new(pose.heading.cos(), pose.heading.sin()) * v * dt;
+                pose.heading = crate::geom::wrap(pose.heading + w * dt);
+            }
+            let off_line = crate::geom::wrap(pose.heading - along)
+                .abs()
+                .min(crate::geom::wrap(pose.heading + along).abs());
+            assert!(off_line < 10f32.to_radians(), "heading {:.0} deg", pose.heading.to_degrees());
+            assert!((pose.position - target).length() < 0.015, "at {}", pose.position);
+        });
+    }
 }

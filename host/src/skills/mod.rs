@@ -126,3 +126,23 @@ impl Action {
         Self { wheels, kick: None }
     }
 }
+
+/// A [`Context`] for tests: the default brain's robot and motion on the RoboCup-99 field, no
+/// other robots.
+#[cfg(test)]
+pub(crate) fn with_context<T>(f: impl FnOnce(&Context, &SkillsConfig) -> T) -> T {
+    let c = crate::brain::BrainConfig::default();
+    let field = FieldGeometry::ROBOCUP99;
+    let cx = Context {
+        motion: &c.motion,
+        robot: &c.robot,
+        half_extent: Vec2::new(field.half_length(), field.half_width()),
+        ball_radius_m: c.world.ball.radius_m,
+        command_latency_s: 0.013,
+        field: &field,
+        ball: &c.world.ball,
+        mates: &[],
+        opponents: &[],
+    };
+    f(&cx, &c.skills)
+}

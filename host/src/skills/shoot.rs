@@ -560,20 +560,7 @@ mod tests {
     };
 
     fn with_context<T>(f: impl FnOnce(&Context, &ShootConfig) -> T) -> T {
-        let c = BrainConfig::default();
-        let field = FieldGeometry::ROBOCUP99;
-        let cx = Context {
-            motion: &c.motion,
-            robot: &c.robot,
-            half_extent: Vec2::new(field.half_length(), field.half_width()),
-            ball_radius_m: c.world.ball.radius_m,
-            command_latency_s: 0.013,
-            field: &field,
-            ball: &c.world.ball,
-            mates: &[],
-            opponents: &[],
-        };
-        f(&cx, &c.skills.shoot)
+        super::super::with_context(|cx, skills| f(cx, &skills.shoot))
     }
 
     #[test]
