@@ -554,10 +554,7 @@ fn kick_allowed(cx: &Context, cfg: &ShootConfig, ball: Vec2, velocity: Vec2, len
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{
-        brain::BrainConfig,
-        geom::{FieldGeometry, Vec2},
-    };
+    use crate::geom::Vec2;
 
     fn with_context<T>(f: impl FnOnce(&Context, &ShootConfig) -> T) -> T {
         super::super::with_context(|cx, skills| f(cx, &skills.shoot))
