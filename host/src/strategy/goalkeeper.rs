@@ -124,27 +124,35 @@ pub fn in_box(cfg: &GoalkeeperConfig, scene: &Scene, p: Vec2) -> bool {
     p.x < -scene.field.half_length() + cfg.box_depth_m && p.y.abs() < cfg.box_half_width_m
 }
 
-/// Where the ball, on its predicted path, crosses the goalie's line inside the goal mouth
-/// (widened by the post margin), m; `None` when it does not within the prediction.
+/// Where the goalie stands on its line for a ball whose predicted path crosses the line inside
+/// the goal mouth (widened by the post margin), m; `None` when it does not within the
+/// prediction. That is where the path meets the goalie's front face, standing on the line, not
+/// where it crosses the line: a ball coming in steeply meets the face first, beside that (a
+/// goalie centred on the line's crossing met such a ball with a corner and turned it in).
 pub fn entry_point(cfg: &GoalkeeperConfig, scene: &Scene) -> Option<Vec2> {
     let x = line_x(cfg, scene);
+    let face = x + scene.robot.half_size_m + scene.ball_radius_m;
     let mouth = scene.field.half_goal() + cfg.post_margin_m;
-    let crossing = |a: Vec2, b: Vec2| {
-        (a.x > x && b.x <= x).then(|| {
-            let s = (a.x - x) / (a.x - b.x);
-            Vec2::new(x, a.y + s * (b.y - a.y))
+    let crossing = |a: Vec2, b: Vec2, at: f32| {
+        (a.x > at && b.x <= at).then(|| {
+            let s = (a.x - at) / (a.x - b.x);
+            Vec2::new(at, a.y + s * (b.y - a.y))
         })
     };
-    let hit = match scene.trajectory {
-        Some(traj) => traj.samples().windows(2).find_map(|w| crossing(w[0].position, w[1].position)),
+    let first = |at: f32| match scene.trajectory {
+        Some(traj) => traj.samples().windows(2).find_map(|w| crossing(w[0].position, w[1].position, at)),
         None if scene.ball_velocity.x < 0.0 => {
-            let t = (x - scene.ball.x) / scene.ball_velocity.x;
+            let t = (at - scene.ball.x) / scene.ball_velocity.x;
             (t >= 0.0).then(|| scene.ball + scene.ball_velocity * t)
         }
         None => None,
-    }?;
-    (hit.y.abs() <= mouth)
-        .then_some(Vec2::new(x, hit.y.clamp(-scene.field.half_goal(), scene.field.half_goal())))
+    };
+    let hit = first(x)?;
+    if hit.y.abs() > mouth {
+        return None;
+    }
+    let y = if scene.ball.x > face { first(face).map_or(hit.y, |f| f.y) } else { hit.y };
+    Some(Vec2::new(x, y.clamp(-scene.field.half_goal(), scene.field.half_goal())))
 }
 
 /// The point on the goalie's arc on the bisector of the widest part of our goal the ball sees
@@ -329,6 +337,34 @@ mod tests {
         let wide = (Vec2::new(-hx, -0.6) - from).normalize() * 2.0;
         scene_with(from, wide, |s| {
             assert!(matches!(keep(&cfg, s, Vec2::new(-1.3, 0.0), ALONG, &[]), Keeping::Position { .. }))
+        });
+    }
+
+    #[test]
+    fn a_steep_shot_is_met_where_it_reaches_the_goalies_face() {
+        // From near the side wall, steeply at the goal's far half: the ball meets the face of
+        // a goalie standing on its line 9.6 cm before the line itself, 10 cm or more across;
+        // centred on the line's crossing, the goalie met it with a corner.
+        let cfg = GoalkeeperConfig::default();
+        let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
+        let from = Vec2::new(-0.9, 0.6);
+        let v = (Vec2::new(-hx, -0.12) - from).normalize() * 1.5;
+        scene_with(from, v, |s| {
+            let x = line_x(&cfg, s);
+            let at = |px: f32| from.y + v.y * (px - from.x) / v.x;
+            let face = x + s.robot.half_size_m + s.ball_radius_m;
+            assert!(at(face) - at(x) > 0.1, "steep: {} vs {}", at(face), at(x));
+            match keep(&cfg, s, Vec2::new(x, 0.0), ALONG, &[]) {
+                Keeping::Save { entry } => {
+                    assert!((entry.x - x).abs() < 1e-5, "on the line: {entry}");
+                    assert!(
+                        (entry.y - at(face)).abs() < 1e-3,
+                        "at the face's crossing {}: {entry}",
+                        at(face)
+                    );
+                }
+                k => panic!("{k:?}"),
+            }
         });
     }
 
