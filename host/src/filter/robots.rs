@@ -24,6 +24,11 @@ pub struct TrackerConfig {
     pub association_m: f32,
     /// A track unseen this long is dropped, s.
     pub lost_after_s: f64,
+    /// A robot seen this far from its track's prediction was moved (placed by the referee for a
+    /// kickoff, or by hand): no robot drives that far between frames, so its track starts
+    /// afresh there, at rest (filtered, the jump became a velocity of metres a second that
+    /// took a dozen frames to die away), m.
+    pub placed_beyond_m: f32,
 }
 
 impl Default for TrackerConfig {
@@ -35,6 +40,7 @@ impl Default for TrackerConfig {
             angular_accel_sigma: 40.0,
             association_m: 0.2,
             lost_after_s: 0.5,
+            placed_beyond_m: 0.25,
         }
     }
 }
@@ -124,6 +130,12 @@ impl RobotTracker {
                 Some(i) => {
                     let tr = &mut self.tracks[i];
                     tr.taken = true;
+                    if (z - tr.pos.position()).length() > c.placed_beyond_m {
+                        tr.pos = ConstantVelocity::new(z, Vec2::ZERO, c.position_sigma_m, 1.0);
+                        tr.heading = d.heading().map(|h| Heading::new(h, c.heading_sigma_rad));
+                        tr.last_seen_s = t;
+                        continue;
+                    }
                     if !tr.pos.correct(z, c.position_sigma_m, f32::INFINITY) {
                         continue;
                     }
@@ -159,5 +171,35 @@ impl RobotTracker {
             .filter(|(_, dist)| *dist <= self.config.association_m)
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(i, _)| i)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(t: f64, x: f32, y: f32) -> DetectionFrame {
+        let mut f = DetectionFrame::empty(0, t);
+        f.push_robot(RobotDetection::new(TeamColor::Yellow, x, y, Some(3), Some(0.0)));
+        f
+    }
+
+    #[test]
+    fn a_robot_placed_elsewhere_starts_its_track_afresh_at_rest() {
+        let mut tracker = RobotTracker::new(TrackerConfig::default());
+        for i in 0..30 {
+            tracker.update(&frame(f64::from(i) / 60.0, -0.2, 0.3));
+        }
+        // The referee places it 1.1 m away for a kickoff.
+        tracker.update(&frame(0.5, -1.25, 0.0));
+        let tr = tracker.robot(TeamColor::Yellow, 3).expect("tracked");
+        assert!((tr.position() - Vec2::new(-1.25, 0.0)).length() < 1e-3, "{}", tr.position());
+        assert!(tr.velocity().length() < 0.01, "at rest: {}", tr.velocity());
+        // Driven, a frame's move is filtered as before: the velocity follows it.
+        for i in 31..60 {
+            tracker.update(&frame(f64::from(i) / 60.0, -1.25 + 0.02 * (i - 30) as f32, 0.0));
+        }
+        let v = tracker.robot(TeamColor::Yellow, 3).expect("tracked").velocity();
+        assert!((v.x - 1.2).abs() < 0.1 && v.y.abs() < 0.05, "{v}");
     }
 }
