@@ -197,6 +197,8 @@ pub struct Team {
     choice: Option<Choice>,
     /// The chosen action's row of Table 1, when the decision chose it.
     chosen: Option<action_selection::Candidate>,
+    /// Where each of our robots was on the last tick, m.
+    seen: heapless::Vec<(u8, Vec2), MAX_ROBOTS>,
 }
 
 impl Team {
@@ -324,6 +326,7 @@ impl Team {
         }
         self.places = new_places;
         self.roles = plans.iter().map(|p| (p.id, p.role)).collect();
+        self.seen = scene.ours.iter().map(|r| (r.id, r.position)).collect();
         restart::apply(&cfg.restart, scene, restart, choice.map(|c| c.active()), &mut plans);
         plans
     }
@@ -356,8 +359,18 @@ impl Team {
             })
             .collect();
         let role_of = |id: u8, list: &[(u8, Role)]| list.iter().find(|(i, _)| *i == id).map(|(_, r)| *r);
-        let previous: heapless::Vec<Option<Role>, MAX_ROBOTS> =
-            scene.ours.iter().take(n).map(|r| role_of(r.id, &self.roles)).collect();
+        let jump = cfg.roles.placed_jump_m;
+        let placed = jump > 0.0
+            && scene
+                .ours
+                .iter()
+                .any(|r| self.seen.iter().any(|&(id, p)| id == r.id && (r.position - p).length() > jump));
+        let previous: heapless::Vec<Option<Role>, MAX_ROBOTS> = scene
+            .ours
+            .iter()
+            .take(n)
+            .map(|r| if placed { None } else { role_of(r.id, &self.roles) })
+            .collect();
         let pins: heapless::Vec<Option<Role>, MAX_ROBOTS> =
             scene.ours.iter().take(n).map(|r| role_of(r.id, pinned)).collect();
         roles::assign(&cfg.roles, &formation, &costs, &previous, &pins)
@@ -484,6 +497,42 @@ pub(crate) mod tests {
             assert_eq!(plans.iter().find(|p| p.id == 4).map(|p| p.role), Some(Role::Goalkeeper));
             assert_eq!(plans.iter().filter(|p| p.role == Role::Goalkeeper).count(), 1, "{plans:?}");
         });
+    }
+
+    #[test]
+    fn robots_placed_for_a_kickoff_take_their_roles_afresh() {
+        // Robot 2 keeps goal; robot 0 plays upfield. Then the referee places them for a
+        // kickoff: robot 0 by our goal, robot 2 out in our half. The goalkeeper's margin would
+        // keep robot 2 in goal (it would run back while the kickoff is shot); placed, the roles
+        // go afresh, and robot 0 keeps goal. Moved only as far as a robot drives, it keeps
+        // them.
+        let before = [belief(0, -0.2, 0.3), belief(1, -0.6, 0.1), belief(2, -1.25, 0.0)];
+        let placed = [belief(0, -1.25, 0.0), belief(1, -0.6, 0.1), belief(2, -0.7, 0.27)];
+        let cfg = StrategyConfig::default();
+        let goalie = |team: &mut Team, ours: &[RobotBelief], cfg: &StrategyConfig| {
+            let mut g = None;
+            scene_of(Vec2::ZERO, Vec2::ZERO, ours, &[Vec2::new(0.3, 0.0)], |s| {
+                let plans = team.plan(cfg, s, &[], Restart::None);
+                g = plans.iter().find(|p| p.role == Role::Goalkeeper).map(|p| p.id);
+            });
+            g
+        };
+        let mut team = Team::default();
+        assert_eq!(goalie(&mut team, &before, &cfg), Some(2));
+        let mut kept = team.clone();
+        assert_eq!(goalie(&mut team, &placed, &cfg), Some(0), "placed: afresh");
+        // The same move with the rule off, or spread over ticks a robot could drive, keeps the
+        // goalkeeper's role where it was.
+        let off = StrategyConfig { roles: RolesConfig { placed_jump_m: 0.0, ..cfg.roles }, ..cfg };
+        assert_eq!(goalie(&mut kept.clone(), &placed, &off), Some(2), "rule off");
+        let mut ours = before;
+        for k in 1..=40 {
+            let f = k as f32 / 40.0;
+            for (o, (a, b)) in ours.iter_mut().zip(before.iter().zip(&placed)) {
+                o.position = a.position.lerp(b.position, f);
+            }
+            assert_eq!(goalie(&mut kept, &ours, &cfg), Some(2), "driven, step {k}");
+        }
     }
 
     #[test]

@@ -49,6 +49,12 @@ pub struct RolesConfig {
     pub swap_margin_s: f32,
     /// … and this much when the goalkeeper's role changes hands, s.
     pub goalkeeper_swap_margin_s: f32,
+    /// A robot of ours seen this far from where it was on the tick before was placed (by the
+    /// referee for a kickoff, or by hand): the roles held before say nothing about where the
+    /// robots now stand, so that tick they are assigned afresh, without margins (else the
+    /// goalkeeper, placed out in the field, kept its role for the margin and ran back while a
+    /// kickoff was shot at our goal); 0 turns it off, m.
+    pub placed_jump_m: f32,
 }
 
 impl Default for RolesConfig {
@@ -60,6 +66,7 @@ impl Default for RolesConfig {
             intruders_for_defender: None,
             swap_margin_s: 0.5,
             goalkeeper_swap_margin_s: 3.0,
+            placed_jump_m: 0.25,
         }
     }
 }
