@@ -151,7 +151,7 @@ mod tests {
         let o = robot(Vec2::new(0.0, hi.y - 0.33));
         let from = Vec2::new(-0.6, hi.y - 0.02);
         let to = Vec2::new(0.6, hi.y - 0.02);
-        let Way::Via { corner, .. } = plan(from, to, &[o], lo, hi, 0.03) else { panic!("a way round") };
+        let Way::Via { corner } = plan(from, to, &[o], lo, hi, 0.03) else { panic!("a way round") };
         assert!(corner.y < o.centre.y, "round below: {corner}");
     }
 
@@ -176,7 +176,7 @@ mod tests {
         assert_eq!(plan(Vec2::new(0.25, 0.0), Vec2::new(0.9, 0.1), &[o], lo, hi, 0.03), Way::Direct);
         // The target on the far side: round, on the side it starts (above the line), not
         // through the body.
-        let Way::Via { corner, .. } = plan(Vec2::new(-0.25, 0.02), Vec2::new(0.8, 0.0), &[o], lo, hi, 0.03)
+        let Way::Via { corner } = plan(Vec2::new(-0.25, 0.02), Vec2::new(0.8, 0.0), &[o], lo, hi, 0.03)
         else {
             panic!("a way round")
         };

@@ -111,7 +111,7 @@ pub fn goto(
         Way::Direct
     };
     let goal = match way {
-        Way::Via { corner, .. } => Goal { target: corner, heading: None, final_stage: false, ..goal },
+        Way::Via { corner } => Goal { target: corner, heading: None, final_stage: false, ..goal },
         Way::Direct | Way::Unreachable => goal,
     };
     let d = crate::control::motion::drive(cx.motion, cx.robot, pose, &goal, obstacles, cx.half_extent);
