@@ -20,7 +20,11 @@ use crate::{
     filter::ball::Trajectory,
     geom::{FieldGeometry, RobotModel, Vec2, wrap},
     skills::{self, Action, Context, SkillsConfig, goto::Settle},
-    strategy::{Plans, Scene, StrategyConfig, Team, Variant, restart::Restart, roles::Role},
+    strategy::{
+        Plans, Scene, StrategyConfig, Team, Variant,
+        restart::{BallInPlay, Restart},
+        roles::Role,
+    },
     world::{RobotBelief, WorldConfig, WorldModel},
 };
 
@@ -301,6 +305,8 @@ pub struct Brain {
     team: Team,
     /// Where the ball was last seen, and when (s).
     last_ball: Option<(Vec2, f64)>,
+    /// The restart's phase: prepared, taken, the ball in play.
+    in_play: BallInPlay,
 }
 
 impl Default for Brain {
@@ -322,6 +328,7 @@ impl Brain {
             trajectory: Trajectory::default(),
             team: Team::default(),
             last_ball: None,
+            in_play: BallInPlay::default(),
         }
     }
 
@@ -489,7 +496,9 @@ impl Brain {
         // brain's state changes.
         let mut trajectory = core::mem::take(&mut self.trajectory);
         let seen = self.world.ball_trajectory_into(&mut trajectory, f64::from(horizon), TRAJECTORY_STEP_S);
-        let plans = self.plan(game, seen.then_some(&trajectory));
+        let ours = game.restart_team().map(|t| t == self.config.team);
+        let play = self.in_play.step(&self.config.strategy.restart, command, ours, self.play_ball());
+        let plans = self.plan(game, play.restart, seen.then_some(&trajectory));
         for i in 0..self.world.ours.len() {
             let r = self.world.ours[i];
             let Some(slot) = self.slot(r.id).copied() else {
@@ -504,19 +513,11 @@ impl Brain {
             }
             let action = match command {
                 GameCommand::Halt => Action::STILL,
-                // Play is stopped (or a restart the strategy has no play for yet is being
-                // prepared: the referee places the ball and the robots): robots may move but
-                // must not play the ball.
-                GameCommand::Stop
-                | GameCommand::FreeKick
-                | GameCommand::PenaltyKick
-                | GameCommand::GoalKick
-                | GameCommand::FreeBall => {
-                    Action { kick: None, ..self.act(&r, slot, seen.then_some(&trajectory), report) }
-                }
-                GameCommand::Kickoff | GameCommand::Running => {
-                    self.act(&r, slot, seen.then_some(&trajectory), report)
-                }
+                // Play is on (or our restart taken): the robots play. Otherwise (play stopped, a
+                // restart being prepared, or theirs taken and the ball not yet in play) robots
+                // may move but must not play the ball.
+                _ if play.kicks => self.act(&r, slot, seen.then_some(&trajectory), report),
+                _ => Action { kick: None, ..self.act(&r, slot, seen.then_some(&trajectory), report) },
             };
             let w = motion::limit(&self.config.motion, action.wheels, slot.last, dt);
             let w = if command == GameCommand::Halt { WheelSpeeds { left: 0.0, right: 0.0 } } else { w };
@@ -543,7 +544,7 @@ impl Brain {
 
     /// The strategy's plan for the robots it plays (those given no task), when a variant plays
     /// and the ball is seen.
-    fn plan(&mut self, game: &GameState, trajectory: Option<&Trajectory>) -> Plans {
+    fn plan(&mut self, game: &GameState, restart: Restart, trajectory: Option<&Trajectory>) -> Plans {
         let c = &self.config;
         let (Some(ball), false) = (self.play_ball(), c.strategy.variant == Variant::None) else {
             return Plans::new();
@@ -579,17 +580,6 @@ impl Brain {
             motion: &c.motion,
             ball_radius_m: c.world.ball.radius_m,
             score_diff,
-        };
-        let restart = match game.command() {
-            Ok(GameCommand::Kickoff) => Restart::Kickoff { ours: game.restart_team() == Some(c.team) },
-            Ok(
-                GameCommand::Stop
-                | GameCommand::FreeKick
-                | GameCommand::PenaltyKick
-                | GameCommand::GoalKick
-                | GameCommand::FreeBall,
-            ) => Restart::Stop,
-            _ => Restart::None,
         };
         self.team.plan(&c.strategy, &scene, &pinned, restart)
     }
@@ -1039,14 +1029,23 @@ mod tests {
         assert!(b.set_task(0, Task::Shoot { target: Vec2::new(1.37, 0.0) }));
         fn kicks(b: &mut Brain, mut f: DetectionFrame, game: GameState) -> usize {
             let mut n = 0;
-            for i in 0..10 {
-                f.t_capture_s = f64::from(i) / 60.0;
+            let t0 = b.world().now_s;
+            for i in 1..=10 {
+                f.t_capture_s = t0 + f64::from(i) / 60.0;
                 n += usize::from(b.tick(&f, &game).commands.commands().iter().any(|c| c.kick().is_some()));
             }
             n
         }
         assert!(kicks(&mut b.clone(), f, GameState::RUNNING) > 0, "the set-up kicks in play");
         assert_eq!(kicks(&mut b, f, GameState::new(GameCommand::Stop, 1.0)), 0);
+        // A free kick after the stop (the game controller's direct free kick): theirs, and the
+        // ball has not moved, still no kick; ours, at once.
+        let theirs = GameState::RUNNING.for_team(TeamColor::Blue);
+        assert_eq!(kicks(&mut b.clone(), f, theirs), 0, "their free kick");
+        assert!(kicks(&mut b.clone(), f, GameState::RUNNING.for_team(TeamColor::Yellow)) > 0, "ours");
+        // Their kickoff taken: held as well.
+        kicks(&mut b, f, GameState::new(GameCommand::Kickoff, 1.0).for_team(TeamColor::Blue));
+        assert_eq!(kicks(&mut b, f, theirs), 0, "their kickoff");
     }
 
     #[test]

@@ -285,7 +285,12 @@ fn vssreferee_commands_change_the_game_state_and_a_restart_gets_our_placement() 
     assert!(frame.robots[0].x < -0.6, "the keeper in our goal area: {frame:?}");
     // Game on, then a datagram that is not a command (the game stays), then halt.
     call(wire::Foul::GameOn, wire::Color::None);
-    assert_eq!(referee.game().command(), Ok(GameCommand::Running));
+    let g = referee.game();
+    assert_eq!(
+        (g.command(), g.restart_team()),
+        (Ok(GameCommand::Running), Some(TeamColor::Blue)),
+        "blue's kickoff taken"
+    );
     vssref.send_to(b"\x08\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff", to).expect("send");
     std::thread::sleep(Duration::from_millis(30));
     assert_eq!(referee.game().command(), Ok(GameCommand::Running));
@@ -361,7 +366,12 @@ fn the_ssl_game_controllers_messages_change_the_game_state_over_udp() {
     );
     assert_eq!(g.yellow_attacks, -1, "blue on the negative half: yellow attacks -x");
     send(wire::RefereeCommand::NormalStart);
-    assert_eq!(referee.game().command(), Ok(GameCommand::Running));
+    let g = referee.game();
+    assert_eq!(
+        (g.command(), g.restart_team()),
+        (Ok(GameCommand::Running), Some(TeamColor::Yellow)),
+        "yellow's kickoff taken"
+    );
     gc.send_to(b"garbage", to).expect("send");
     std::thread::sleep(Duration::from_millis(30));
     assert_eq!(referee.game().command(), Ok(GameCommand::Running), "a bad datagram changes nothing");

@@ -294,9 +294,9 @@ pub enum GameCommand {
     Halt = 0,
     /// Play is stopped; robots may move but not touch the ball.
     Stop = 1,
-    /// A kickoff is being taken.
+    /// A kickoff is being prepared (for [`GameState::restart_team`]): places, no kick.
     Kickoff = 2,
-    /// Normal play.
+    /// Normal play, or a restart being taken (see [`GameState::for_team`]).
     #[default]
     Running = 3,
     /// A free kick is being prepared (for [`GameState::restart_team`]): keep off the ball.
@@ -341,7 +341,10 @@ pub struct GameState {
     pub command: u8,
     /// +1 when the yellow team attacks the goal at +x, -1 when it attacks the one at -x.
     pub yellow_attacks: i8,
-    /// The team a restart (a kickoff) is for: 0 none, 1 yellow, 2 blue.
+    /// The team a restart is for: 0 none, 1 yellow, 2 blue. With [`GameCommand::Running`],
+    /// the team taking a restart (the SSL game controller's NORMAL_START after a prepared
+    /// kickoff or penalty, its direct free kick, VSSReferee's game on after a foul): the other
+    /// team keeps off until the ball is in play. Running for no team is play on.
     pub for_team: u8,
     /// Yellow's goalkeeper as the referee names it ([`GameState::NO_GOALKEEPER`]: not named).
     #[cfg_attr(feature = "serde", serde(default = "no_goalkeeper"))]

@@ -547,15 +547,24 @@ pub fn game_state(r: &wire::Referee, before: GameState) -> Result<GameState, Ref
         // Our strategy does not place the ball: keep off it while the other team (or we, unable)
         // place it.
         C::BallPlacementYellow | C::BallPlacementBlue => (GameCommand::Stop, None),
-        // NORMAL_START lets the prepared restart be taken: played as running (the brain does
-        // not yet keep the other team's robots off the ball until it is in play).
-        C::NormalStart | C::ForceStart => (GameCommand::Running, None),
+        // NORMAL_START lets the prepared restart be taken: running for the team that takes it
+        // (the brain keeps the other team's robots off until the ball is in play), kept while
+        // the controller repeats it. A forced start is running for nobody: in play at once.
+        C::NormalStart => {
+            let taking = matches!(
+                before.command(),
+                Ok(GameCommand::Kickoff | GameCommand::PenaltyKick | GameCommand::Running)
+            );
+            (GameCommand::Running, before.restart_team().filter(|_| taking))
+        }
+        C::ForceStart => (GameCommand::Running, None),
         C::PrepareKickoffYellow => (GameCommand::Kickoff, Some(TeamColor::Yellow)),
         C::PrepareKickoffBlue => (GameCommand::Kickoff, Some(TeamColor::Blue)),
         C::PreparePenaltyYellow => (GameCommand::PenaltyKick, Some(TeamColor::Yellow)),
         C::PreparePenaltyBlue => (GameCommand::PenaltyKick, Some(TeamColor::Blue)),
-        C::DirectFreeYellow | C::IndirectFreeYellow => (GameCommand::FreeKick, Some(TeamColor::Yellow)),
-        C::DirectFreeBlue | C::IndirectFreeBlue => (GameCommand::FreeKick, Some(TeamColor::Blue)),
+        // A free kick is taken at once (no NORMAL_START follows): running for its team.
+        C::DirectFreeYellow | C::IndirectFreeYellow => (GameCommand::Running, Some(TeamColor::Yellow)),
+        C::DirectFreeBlue | C::IndirectFreeBlue => (GameCommand::Running, Some(TeamColor::Blue)),
     };
     let yellow_attacks = match r.blue_team_on_positive_half {
         Some(true) => 1,
@@ -843,12 +852,26 @@ mod tests {
             (C::Stop, GameCommand::Stop),
             (C::NormalStart, GameCommand::Running),
             (C::ForceStart, GameCommand::Running),
-            (C::DirectFreeBlue, GameCommand::FreeKick),
+            (C::DirectFreeBlue, GameCommand::Running),
             (C::TimeoutYellow, GameCommand::Halt),
             (C::BallPlacementBlue, GameCommand::Stop),
         ] {
             assert_eq!(game_state(&msg(c, None), before).expect("a state").command(), Ok(ours), "{c:?}");
         }
+        // The start of a prepared restart is running for the team that takes it, while the
+        // controller repeats it; a forced start, or a start after a stop, for nobody.
+        let team_of = |c: C, before: GameState| {
+            let g = game_state(&msg(c, None), before).expect("a state");
+            (g.command(), g.restart_team())
+        };
+        let started = game_state(&msg(C::NormalStart, None), k).expect("a state");
+        assert_eq!(team_of(C::NormalStart, k), (Ok(GameCommand::Running), Some(TeamColor::Blue)));
+        assert_eq!(team_of(C::NormalStart, started), (Ok(GameCommand::Running), Some(TeamColor::Blue)));
+        assert_eq!(team_of(C::NormalStart, p), (Ok(GameCommand::Running), Some(TeamColor::Yellow)));
+        assert_eq!(team_of(C::ForceStart, k), (Ok(GameCommand::Running), None));
+        assert_eq!(team_of(C::NormalStart, g), (Ok(GameCommand::Running), None));
+        // A free kick is taken at once: running for its team.
+        assert_eq!(team_of(C::DirectFreeYellow, g), (Ok(GameCommand::Running), Some(TeamColor::Yellow)));
         let bad = wire::Referee { command: 99, ..msg(C::Halt, None) };
         assert_eq!(game_state(&bad, before), Err(Refused::Command(99)));
     }

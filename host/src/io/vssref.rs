@@ -192,11 +192,21 @@ pub fn game_state(cmd: &wire::Command, before: GameState) -> Result<GameState, R
         wire::Foul::Halt => GameCommand::Halt,
     };
     let state = GameState { command: command as u8, for_team: 0, yellow_attacks: -1, ..before };
-    Ok(match color {
-        wire::Color::Yellow => state.for_team(TeamColor::Yellow),
-        wire::Color::Blue => state.for_team(TeamColor::Blue),
-        wire::Color::None => state,
-    })
+    let team = match (foul, color) {
+        // Game on after a foul: running for the team whose restart it was (the brain keeps the
+        // other team off until the ball is in play), kept while it is repeated; the colour a
+        // game on carries (proto3's default is blue) is not read. A free ball is nobody's.
+        (wire::Foul::GameOn, _) => before.restart_team().filter(|_| {
+            !matches!(
+                before.command(),
+                Ok(GameCommand::Stop | GameCommand::Halt | GameCommand::FreeBall) | Err(_)
+            )
+        }),
+        (_, wire::Color::Yellow) => Some(TeamColor::Yellow),
+        (_, wire::Color::Blue) => Some(TeamColor::Blue),
+        (_, wire::Color::None) => None,
+    };
+    Ok(team.map_or(state, |t| state.for_team(t)))
 }
 
 /// The free-ball marks' distance in from the goal lines and from the side walls, m
@@ -492,6 +502,20 @@ mod tests {
         for (foul, ours) in table {
             assert_eq!(call(foul, wire::Color::None).command(), Ok(ours), "{foul:?}");
         }
+        // Game on takes the foul's restart for its team, and keeps it while repeated; after a
+        // stop, for nobody.
+        let on = wire::Command { foul: wire::Foul::GameOn as i32, ..Default::default() };
+        let started = game_state(&on, k).expect("a state");
+        assert_eq!(
+            (started.command(), started.restart_team()),
+            (Ok(GameCommand::Running), Some(TeamColor::Blue))
+        );
+        let again = game_state(&on, started).expect("a state");
+        assert_eq!(again.restart_team(), Some(TeamColor::Blue));
+        let stopped = call(wire::Foul::Stop, wire::Color::None);
+        assert_eq!(game_state(&on, stopped).expect("a state").restart_team(), None);
+        let free_ball = call(wire::Foul::FreeBall, wire::Color::Blue);
+        assert_eq!(game_state(&on, free_ball).expect("a state").restart_team(), None);
         let bad = wire::Command { foul: 42, ..Default::default() };
         assert_eq!(game_state(&bad, before), Err(Refused::OutOfRange { what: "foul", n: 42 }));
         let bad = wire::Command { teamcolor: 9, ..Default::default() };

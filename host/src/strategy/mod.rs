@@ -551,14 +551,27 @@ pub(crate) mod tests {
                 Task::Goto { target, .. } | Task::Cover { target, .. } => Some(target),
                 _ => None,
             };
-            // Theirs: everyone in our half, outside the centre circle; nobody goes for the ball.
-            let plans = Team::default().plan(&cfg, s, &[], Restart::Kickoff { ours: false });
-            for p in &plans {
-                let at = target(p.task).unwrap_or_else(|| panic!("{p:?} goes for the ball at their kickoff"));
-                assert!(at.x < 0.0 && at.length() > circle, "{p:?}");
+            // Theirs, prepared or taken: everyone in our half, outside the centre circle; nobody
+            // goes for the ball.
+            for taken in [false, true] {
+                let plans = Team::default().plan(&cfg, s, &[], Restart::Kickoff { ours: false, taken });
+                for p in &plans {
+                    let at =
+                        target(p.task).unwrap_or_else(|| panic!("{p:?} goes for the ball at their kickoff"));
+                    assert!(at.x < 0.0 && at.length() > circle, "{p:?}");
+                }
             }
-            // Ours: one kicker, the rest placed.
-            let plans = Team::default().plan(&cfg, s, &[], Restart::Kickoff { ours: true });
+            // Ours prepared: nobody shoots yet; the kicker waits behind the ball, clear of it;
+            // the rest placed.
+            let plans = Team::default().plan(&cfg, s, &[], Restart::Kickoff { ours: true, taken: false });
+            let at: Vec<_> =
+                plans.iter().map(|p| target(p.task).unwrap_or_else(|| panic!("{p:?}"))).collect();
+            let clear = RobotModel::CMUNITED99.half_size_m + crate::geom::BallModel::GOLF.radius_m;
+            let waiting: Vec<_> = at.iter().filter(|a| a.length() < circle).collect();
+            assert!(matches!(waiting[..], [w] if w.x < -clear && w.y.abs() < 1e-3), "{plans:?}");
+            assert!(at.iter().all(|a| a.x < 0.0), "{plans:?}");
+            // Taken: one kicker shoots, the rest keep their places.
+            let plans = Team::default().plan(&cfg, s, &[], Restart::Kickoff { ours: true, taken: true });
             let kickers: Vec<_> = plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).collect();
             assert_eq!(kickers.len(), 1, "{plans:?}");
             assert!(plans.iter().filter_map(|p| target(p.task)).all(|at| at.x < 0.0 && at.length() > circle));
@@ -584,6 +597,101 @@ pub(crate) mod tests {
                         "{p:?} near the ball at {ball}"
                     );
                     assert!(at.x.abs() < hx && at.y.abs() < hy, "{p:?} off the field");
+                }
+            });
+        }
+    }
+
+    #[test]
+    fn at_a_penalty_everyone_but_the_kicker_and_the_keeper_stands_behind_the_ball() {
+        let ours = [
+            belief(0, -1.2, 0.0),
+            belief(1, -0.6, 0.1),
+            belief(2, 0.2, 0.3),
+            belief(3, 0.9, -0.3),
+            belief(4, -0.9, 0.5),
+        ];
+        let cfg = StrategyConfig::default();
+        let (hx, hy) = (FieldGeometry::ROBOCUP99.half_length(), FieldGeometry::ROBOCUP99.half_width());
+        let robot = RobotModel::CMUNITED99;
+        let on_field = |at: Vec2| at.x.abs() < hx && at.y.abs() < hy;
+        let behind = cfg.restart.penalty_behind_m;
+        // Ours, at their penalty mark: the kicker behind the ball facing their goal, the
+        // keeper keeping goal, the others 1 m behind the ball.
+        let mark = Vec2::new(hx - 0.45, 0.0);
+        scene_of(mark, Vec2::ZERO, &ours, &[Vec2::new(hx - 0.1, 0.0)], |s| {
+            for taken in [false, true] {
+                let mut team = Team::default();
+                let plans = team.plan(&cfg, s, &[], Restart::Penalty { ours: true, taken });
+                let keeper = plans.iter().find(|p| p.role == Role::Goalkeeper).expect("a keeper");
+                let field: Vec<_> = plans.iter().filter(|p| p.role != Role::Goalkeeper).collect();
+                let mut kickers = 0;
+                for p in &field {
+                    match p.task {
+                        Task::Shoot { .. } if taken => kickers += 1,
+                        Task::Cover { target, heading }
+                            if (target - mark).length() < robot.radius_m() + 0.05 =>
+                        {
+                            assert!(!taken && target.x < mark.x && heading.abs() < 0.1, "{p:?}");
+                            kickers += 1;
+                        }
+                        Task::Cover { target, .. } => {
+                            assert!(target.x <= mark.x - behind + 1e-4 && on_field(target), "{p:?}")
+                        }
+                        _ => panic!("{p:?} at our penalty, taken {taken}"),
+                    }
+                }
+                assert_eq!(kickers, 1, "{plans:?}");
+                assert!(!matches!(keeper.task, Task::Shoot { .. }), "{keeper:?}");
+            }
+        });
+        // Theirs, at our penalty mark: our keeper on its goal line, everybody else 1 m behind
+        // the ball as their kicker sees it (toward their goal); nobody goes for the ball.
+        for mark in [Vec2::new(-hx + 0.45, 0.0), Vec2::new(-hx + 0.45, 0.2)] {
+            scene_of(mark, Vec2::ZERO, &ours, &[Vec2::new(-hx + 0.6, 0.0)], |s| {
+                let plans = Team::default().plan(&cfg, s, &[], Restart::Penalty { ours: false, taken: true });
+                for p in &plans {
+                    let Task::Cover { target, heading } = p.task else {
+                        panic!("{p:?} plays at their penalty")
+                    };
+                    if p.role == Role::Goalkeeper {
+                        assert!((target.x - (-hx + robot.half_size_m + 0.01)).abs() < 1e-4, "{p:?}");
+                        assert!(target.y.abs() <= FieldGeometry::ROBOCUP99.half_goal(), "{p:?}");
+                        assert!((heading.abs() - core::f32::consts::FRAC_PI_2).abs() < 1e-4, "{p:?}");
+                    } else {
+                        assert!(target.x >= mark.x + behind - 1e-4 && on_field(target), "{p:?}");
+                    }
+                }
+            });
+        }
+    }
+
+    #[test]
+    fn at_a_free_kick_ours_waits_behind_the_ball_and_theirs_is_kept_off() {
+        let ours = [belief(0, -1.2, 0.0), belief(1, 0.1, 0.1), belief(2, -0.3, 0.3), belief(3, 0.6, -0.3)];
+        let cfg = StrategyConfig::default();
+        let hy = FieldGeometry::ROBOCUP99.half_width();
+        let robot = RobotModel::CMUNITED99;
+        // Against the side wall too: the waiting place stays on the field.
+        for ball in [Vec2::new(0.3, 0.1), Vec2::new(0.5, hy - 0.03)] {
+            scene_of(ball, Vec2::ZERO, &ours, &[Vec2::new(0.8, 0.0)], |s| {
+                let plans = Team::default().plan(&cfg, s, &[], Restart::FreeKick { ours: true });
+                let near: Vec<_> = plans
+                    .iter()
+                    .filter(|p| matches!(p.task, Task::Cover { target, .. } if (target - ball).length() < cfg.restart.stop_distance_m))
+                    .collect();
+                assert_eq!(near.len(), 1, "one kicker waits by the ball: {plans:?}");
+                let Task::Cover { target, .. } = near[0].task else { unreachable!() };
+                assert!((target - ball).length() >= robot.half_size_m, "{near:?}");
+                assert!(target.y.abs() < hy - robot.half_size_m, "{near:?}");
+                assert!(
+                    plans.iter().all(|p| !matches!(p.task, Task::Shoot { .. } | Task::Intercept)),
+                    "{plans:?}"
+                );
+                let plans = Team::default().plan(&cfg, s, &[], Restart::FreeKick { ours: false });
+                for p in &plans {
+                    let Task::Cover { target, .. } = p.task else { panic!("{p:?} plays at their free kick") };
+                    assert!((target - ball).length() >= cfg.restart.stop_distance_m, "{p:?}");
                 }
             });
         }

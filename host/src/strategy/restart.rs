@@ -1,7 +1,20 @@
-//! The game's states (issue 12, item 7): at a kickoff the team takes legal places in its own
-//! half, outside the centre circle, and, when the kickoff is ours, one attacker takes it; under
-//! stop every robot keeps the stop distance from the ball (the brain also forbids kicks then).
-//! Halt is the brain's: every wheel stopped.
+//! The game's states (issue 12, item 7). A restart is first *prepared* (the referee's kickoff,
+//! penalty, free kick, goal kick or free ball: the team takes legal places and nobody kicks),
+//! then *taken* (the SSL game controller's NORMAL_START or direct free kick, VSSReferee's
+//! game on: the restart team may kick), and the ball is *in play* once it has moved
+//! [`RestartConfig::in_play_m`] (the SSL rules' "ball in and out of play"); until then the
+//! other team keeps its places. [`BallInPlay`] follows the phases; [`apply`] turns the team's
+//! plans for them.
+//! - Kickoff: everybody in our half, outside the centre circle; our kicker waits behind the
+//!   ball and shoots once the kickoff is taken.
+//! - Penalty: our keeper on its goal line at theirs; our kicker behind the ball at ours;
+//!   everybody else [`RestartConfig::penalty_behind_m`] behind the ball.
+//! - Free kick (and goal kick): at ours the kicker waits behind the ball; at theirs, as under
+//!   stop.
+//! - Stop (and a free ball, and their free kick): every robot keeps the stop distance from
+//!   the ball. Halt is the brain's: every wheel stopped.
+
+use proto::msg::GameCommand;
 
 use super::{Plan, Scene, roles::Role};
 use crate::{
@@ -14,13 +27,130 @@ use crate::{
 pub enum Restart {
     /// Normal play.
     None,
-    /// A kickoff: ours or theirs.
+    /// A kickoff: ours or theirs, prepared or taken (the ball not yet in play).
     Kickoff {
         /// Whether we kick off.
         ours: bool,
+        /// Whether it has been taken (our kicker may kick).
+        taken: bool,
     },
-    /// Play stopped: keep away from the ball.
+    /// A penalty kick: ours or theirs, prepared or taken.
+    Penalty {
+        /// Whether the penalty is ours.
+        ours: bool,
+        /// Whether it has been taken.
+        taken: bool,
+    },
+    /// A free kick (or goal kick) being prepared: ours or theirs.
+    FreeKick {
+        /// Whether it is ours.
+        ours: bool,
+    },
+    /// Play stopped (or their free kick being taken, or a free ball being prepared): keep
+    /// away from the ball.
     Stop,
+}
+
+/// What the team plays this tick: the restart, and whether our robots may kick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Play {
+    /// The restart the plans are turned for.
+    pub restart: Restart,
+    /// Whether a kick may be fired.
+    pub kicks: bool,
+}
+
+impl Play {
+    /// Normal play.
+    pub const ON: Self = Self { restart: Restart::None, kicks: true };
+
+    const fn held(restart: Restart) -> Self {
+        Self { restart, kicks: false }
+    }
+}
+
+/// Where a restart stands.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+enum Phase {
+    /// The ball in play (or no restart since the brain began).
+    #[default]
+    InPlay,
+    /// A restart prepared, not yet taken.
+    Prepared(Restart),
+    /// A restart taken; the ball, first seen `from` after, not yet moved far enough.
+    Taken {
+        /// The restart (its places kept meanwhile).
+        restart: Restart,
+        /// Ours: our kicker may kick.
+        ours: bool,
+        /// Where the ball stood when it was first seen after the restart was taken.
+        from: Option<Vec2>,
+    },
+}
+
+/// The phase of the restarts, from the referee's commands and the ball: one step a tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BallInPlay {
+    phase: Phase,
+}
+
+impl BallInPlay {
+    /// This tick's play under `command`, `ours` saying whose restart it names (`None`: no
+    /// team's), the ball where it is seen.
+    ///
+    /// `Running` for a team is a restart being taken (VSSReferee's game on and the game
+    /// controller's NORMAL_START after a prepared restart, or a direct free kick after a stop);
+    /// `Running` for no team (a forced start, or normal play) puts the ball in play at once.
+    pub fn step(
+        &mut self,
+        cfg: &RestartConfig,
+        command: GameCommand,
+        ours: Option<bool>,
+        ball: Option<Vec2>,
+    ) -> Play {
+        let mine = ours == Some(true);
+        let prepared = match command {
+            GameCommand::Halt => return Play::held(Restart::Stop),
+            GameCommand::Stop | GameCommand::FreeBall => Restart::Stop,
+            GameCommand::Kickoff => Restart::Kickoff { ours: mine, taken: false },
+            GameCommand::PenaltyKick => Restart::Penalty { ours: mine, taken: false },
+            GameCommand::FreeKick | GameCommand::GoalKick => Restart::FreeKick { ours: mine },
+            GameCommand::Running => return self.running(cfg, ours, ball),
+        };
+        self.phase = Phase::Prepared(prepared);
+        Play::held(prepared)
+    }
+
+    fn running(&mut self, cfg: &RestartConfig, ours: Option<bool>, ball: Option<Vec2>) -> Play {
+        let (restart, ours, from) = match (self.phase, ours) {
+            (Phase::InPlay, _) | (_, None) => {
+                self.phase = Phase::InPlay;
+                return Play::ON;
+            }
+            (Phase::Prepared(restart), Some(ours)) => (restart, ours, None),
+            (Phase::Taken { restart, ours, from }, _) => (restart, ours, from),
+        };
+        let restart = match restart {
+            Restart::Kickoff { ours, .. } => Restart::Kickoff { ours, taken: true },
+            Restart::Penalty { ours, .. } => Restart::Penalty { ours, taken: true },
+            // Our free kick: the active attacker plays it as in normal play.
+            _ if ours => {
+                self.phase = Phase::InPlay;
+                return Play::ON;
+            }
+            // Theirs (after a stop or a prepared one): as under stop.
+            _ => Restart::Stop,
+        };
+        let from = from.or(ball);
+        if let (Some(from), Some(ball)) = (from, ball)
+            && (ball - from).length() >= cfg.in_play_m
+        {
+            self.phase = Phase::InPlay;
+            return Play::ON;
+        }
+        self.phase = Phase::Taken { restart, ours, from };
+        Play { restart, kicks: ours }
+    }
 }
 
 /// Configuration of the restarts.
@@ -31,11 +161,17 @@ pub struct RestartConfig {
     pub centre_circle_m: f32,
     /// Under stop, robots keep this far from the ball, m.
     pub stop_distance_m: f32,
+    /// At a penalty, every robot but the kicker and the defending keeper stands at least this
+    /// far behind the ball (on the kicker's side), m: 1 m in the SSL rules.
+    pub penalty_behind_m: f32,
+    /// A restart taken is over, and the ball in play, once the ball has moved this far, m (the
+    /// SSL rules' 0.05 m); until then the other team keeps its places.
+    pub in_play_m: f32,
 }
 
 impl Default for RestartConfig {
     fn default() -> Self {
-        Self { centre_circle_m: 0.25, stop_distance_m: 0.5 }
+        Self { centre_circle_m: 0.25, stop_distance_m: 0.5, penalty_behind_m: 1.0, in_play_m: 0.05 }
     }
 }
 
@@ -85,45 +221,152 @@ pub fn placement(
 }
 
 /// The plans turned for `restart`: `kicker` (the attacker that would go to the ball) takes our
-/// kickoff; every other plan is moved to a legal place.
+/// kickoff, penalty or free kick; every other plan is moved to a legal place.
 pub fn apply(cfg: &RestartConfig, scene: &Scene, restart: Restart, kicker: Option<u8>, plans: &mut [Plan]) {
     let (hx, hy) = (scene.field.half_length(), scene.field.half_width());
     let face = |p: Vec2| {
         let d = scene.ball - p;
         d.y.atan2(d.x)
     };
-    match restart {
-        Restart::None => {}
-        Restart::Kickoff { ours } => {
-            let mut k = 0;
-            for p in plans.iter_mut() {
-                if p.role == Role::Goalkeeper {
-                    continue;
+    let their_goal = Vec2::new(hx, 0.0);
+    let margin = scene.robot.radius_m();
+    let on_field =
+        |p: Vec2| p.clamp(Vec2::new(-hx + margin, -hy + margin), Vec2::new(hx - margin, hy - margin));
+    // Our kicker waiting for its restart: behind the ball on the line to their goal, its body
+    // clear of it, facing the goal.
+    let waits = || {
+        let aim = (their_goal - scene.ball).normalize_or(Vec2::X);
+        let at = on_field(scene.ball - aim * (scene.robot.half_size_m + scene.ball_radius_m + 0.03));
+        Task::Cover { target: at, heading: aim.y.atan2(aim.x) }
+    };
+    let cover = |at: Vec2| Task::Cover { target: at, heading: face(at) };
+    // Where a robot doing `task` keeps the stop distance from the ball, whoever was going for
+    // it waiting between it and our goal.
+    let keep_off = |task: Task| {
+        let keep = cfg.stop_distance_m + scene.robot.radius_m();
+        let target = match task {
+            Task::Goto { target, .. } | Task::Cover { target, .. } => target,
+            _ => scene.ball + (Vec2::new(-hx, 0.0) - scene.ball).normalize_or(-Vec2::X) * keep,
+        };
+        let off = target - scene.ball;
+        on_field(if off.length() < keep { scene.ball + off.normalize_or(-Vec2::X) * keep } else { target })
+    };
+    let mut k = 0;
+    for p in plans.iter_mut() {
+        let kicks = Some(p.id) == kicker;
+        p.task = match restart {
+            Restart::None => continue,
+            Restart::Kickoff { .. } | Restart::Penalty { ours: true, .. } if p.role == Role::Goalkeeper => {
+                continue;
+            }
+            Restart::Kickoff { ours: true, taken } | Restart::Penalty { ours: true, taken } if kicks => {
+                if taken {
+                    Task::Shoot { target: their_goal }
+                } else {
+                    waits()
                 }
-                if ours && Some(p.id) == kicker {
-                    p.task = Task::Shoot { target: Vec2::new(hx, 0.0) };
-                    continue;
-                }
-                let at = kickoff_place(cfg, scene.field, scene.robot, k);
+            }
+            Restart::Kickoff { .. } => {
                 k += 1;
-                p.task = Task::Cover { target: at, heading: face(at) };
+                cover(kickoff_place(cfg, scene.field, scene.robot, k - 1))
             }
-        }
-        Restart::Stop => {
-            let keep = cfg.stop_distance_m + scene.robot.radius_m();
-            for p in plans.iter_mut() {
-                let target = match p.task {
-                    Task::Goto { target, .. } | Task::Cover { target, .. } => target,
-                    // Whoever was going for the ball waits behind it, between it and our goal.
-                    _ => scene.ball + (Vec2::new(-hx, 0.0) - scene.ball).normalize_or(-Vec2::X) * keep,
+            // Their penalty: our keeper on its goal line before the ball, along the line.
+            Restart::Penalty { ours: false, .. } if p.role == Role::Goalkeeper => {
+                let reach = (scene.field.half_goal() - scene.robot.half_size_m).max(0.0);
+                let at = Vec2::new(-hx + scene.robot.half_size_m + 0.01, scene.ball.y.clamp(-reach, reach));
+                Task::Cover { target: at, heading: core::f32::consts::FRAC_PI_2 }
+            }
+            Restart::Penalty { ours, .. } => {
+                let at = keep_off(p.task);
+                // Behind the ball as the kicker sees it: toward our goal at ours, toward
+                // theirs at theirs.
+                let x = if ours {
+                    at.x.min(scene.ball.x - cfg.penalty_behind_m)
+                } else {
+                    at.x.max(scene.ball.x + cfg.penalty_behind_m)
                 };
-                let off = target - scene.ball;
-                let at =
-                    if off.length() < keep { scene.ball + off.normalize_or(-Vec2::X) * keep } else { target };
-                let margin = scene.robot.radius_m();
-                let at = at.clamp(Vec2::new(-hx + margin, -hy + margin), Vec2::new(hx - margin, hy - margin));
-                p.task = Task::Cover { target: at, heading: face(at) };
+                cover(keep_off(Task::Cover { target: Vec2::new(x, at.y), heading: 0.0 }))
             }
+            Restart::FreeKick { ours: true } if kicks => waits(),
+            Restart::FreeKick { .. } | Restart::Stop => cover(keep_off(p.task)),
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const C: RestartConfig =
+        RestartConfig { centre_circle_m: 0.25, stop_distance_m: 0.5, penalty_behind_m: 1.0, in_play_m: 0.05 };
+
+    #[test]
+    fn their_kickoff_keeps_its_places_until_the_ball_has_moved() {
+        let mut p = BallInPlay::default();
+        let ball = Vec2::ZERO;
+        let prepared = Restart::Kickoff { ours: false, taken: false };
+        assert_eq!(
+            p.step(&C, GameCommand::Kickoff, Some(false), Some(ball)),
+            Play { restart: prepared, kicks: false }
+        );
+        // Taken (NORMAL_START, game on): our robots hold off while their kicker is at the ball.
+        let taken = Play { restart: Restart::Kickoff { ours: false, taken: true }, kicks: false };
+        for dx in [0.0, 0.01, 0.03, 0.049] {
+            assert_eq!(
+                p.step(&C, GameCommand::Running, Some(false), Some(Vec2::new(dx, 0.0))),
+                taken,
+                "{dx}"
+            );
         }
+        // Hidden a tick: still held.
+        assert_eq!(p.step(&C, GameCommand::Running, Some(false), None), taken);
+        assert_eq!(p.step(&C, GameCommand::Running, Some(false), Some(Vec2::new(0.051, 0.0))), Play::ON);
+        // In play it stays, however the ball moves and while the referee repeats its command.
+        assert_eq!(p.step(&C, GameCommand::Running, Some(false), Some(ball)), Play::ON);
+        // The rule off (a ball that must move a kilometre): held.
+        let mut off = BallInPlay::default();
+        let never = RestartConfig { in_play_m: 1000.0, ..C };
+        off.step(&never, GameCommand::Kickoff, Some(false), Some(ball));
+        assert_eq!(off.step(&never, GameCommand::Running, Some(false), Some(Vec2::new(0.5, 0.0))), taken);
+    }
+
+    #[test]
+    fn our_kickoff_is_shot_only_once_taken() {
+        let mut p = BallInPlay::default();
+        let ball = Some(Vec2::ZERO);
+        let prepared = p.step(&C, GameCommand::Kickoff, Some(true), ball);
+        assert_eq!(prepared, Play { restart: Restart::Kickoff { ours: true, taken: false }, kicks: false });
+        let taken = p.step(&C, GameCommand::Running, Some(true), ball);
+        assert_eq!(taken, Play { restart: Restart::Kickoff { ours: true, taken: true }, kicks: true });
+        assert_eq!(p.step(&C, GameCommand::Running, Some(true), Some(Vec2::new(0.2, 0.0))), Play::ON);
+    }
+
+    #[test]
+    fn free_kicks_stops_and_forced_starts() {
+        let ball = Some(Vec2::new(0.4, 0.3));
+        // A direct free kick after a stop (the SSL game controller's): ours is played at once;
+        // theirs is kept off as under stop until the ball has moved.
+        let mut p = BallInPlay::default();
+        assert_eq!(p.step(&C, GameCommand::Stop, None, ball), Play { restart: Restart::Stop, kicks: false });
+        assert_eq!(p.step(&C, GameCommand::Running, Some(true), ball), Play::ON);
+        p.step(&C, GameCommand::Stop, None, ball);
+        let held = Play { restart: Restart::Stop, kicks: false };
+        assert_eq!(p.step(&C, GameCommand::Running, Some(false), ball), held);
+        assert_eq!(p.step(&C, GameCommand::Running, Some(false), ball), held);
+        // A forced start (no team's): in play at once.
+        assert_eq!(p.step(&C, GameCommand::Running, None, ball), Play::ON);
+        // A prepared free kick (VSSReferee's): held, our kicker waiting, until game on.
+        let mut p = BallInPlay::default();
+        let ours = Play { restart: Restart::FreeKick { ours: true }, kicks: false };
+        assert_eq!(p.step(&C, GameCommand::GoalKick, Some(true), ball), ours);
+        assert_eq!(p.step(&C, GameCommand::Running, Some(true), ball), Play::ON);
+        // Halt holds everything and keeps the phase.
+        let mut p = BallInPlay::default();
+        p.step(&C, GameCommand::PenaltyKick, Some(false), ball);
+        assert_eq!(p.step(&C, GameCommand::Halt, None, ball), held);
+        let penalty = Play { restart: Restart::Penalty { ours: false, taken: true }, kicks: false };
+        assert_eq!(p.step(&C, GameCommand::Running, Some(false), ball), penalty);
+        // A brain that begins in running play plays.
+        assert_eq!(BallInPlay::default().step(&C, GameCommand::Running, Some(false), ball), Play::ON);
     }
 }
