@@ -117,13 +117,18 @@ impl std::str::FromStr for Call {
 
 impl Call {
     /// The state after this call in `state`. The score and the sides are kept; a kickoff names
-    /// its team, and other calls clear it.
+    /// its team, and a run after it starts that team's kickoff (running for it, as the game
+    /// controller's NORMAL_START: the other team keeps off until the ball is in play); other
+    /// calls clear it.
     pub fn apply(self, state: GameState) -> GameState {
         let (command, team) = match self {
             Self::Halt => (GameCommand::Halt, None),
             Self::Stop => (GameCommand::Stop, None),
             Self::Kickoff(team) => (GameCommand::Kickoff, Some(team)),
-            Self::Run => (GameCommand::Running, None),
+            Self::Run => {
+                let taking = matches!(state.command(), Ok(GameCommand::Kickoff | GameCommand::Running));
+                (GameCommand::Running, state.restart_team().filter(|_| taking))
+            }
             Self::Goal(_) => (GameCommand::Stop, None),
         };
         let mut next = GameState { command: command as u8, for_team: 0, ..state };
@@ -283,7 +288,9 @@ mod tests {
         assert_eq!(k.restart_team(), Some(TeamColor::Blue));
         assert_eq!(k.yellow_attacks, -1);
         let run = Call::Run.apply(k);
-        assert_eq!((run.command(), run.restart_team()), (Ok(GameCommand::Running), None));
+        assert_eq!((run.command(), run.restart_team()), (Ok(GameCommand::Running), Some(TeamColor::Blue)));
+        assert_eq!(Call::Run.apply(run).restart_team(), Some(TeamColor::Blue), "run again: kept");
+        assert_eq!(Call::Run.apply(Call::Stop.apply(run)).restart_team(), None, "after a stop: nobody's");
         let g = Call::Goal(TeamColor::Blue)
             .apply(Call::Goal(TeamColor::Yellow).apply(Call::Goal(TeamColor::Blue).apply(run)));
         assert_eq!((g.goals_yellow, g.goals_blue, g.command()), (1, 2, Ok(GameCommand::Stop)));
