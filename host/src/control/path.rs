@@ -13,6 +13,22 @@ use crate::geom::Vec2;
 /// Corners of the octagon round each obstacle.
 const SIDES: usize = 8;
 
+/// The directions of the octagon's corners from its centre, counter-clockwise from +x (a
+/// table: a sine and a cosine for every corner of every obstacle were a tenth of a plan's cost).
+const CORNERS: [Vec2; SIDES] = {
+    let d = core::f32::consts::FRAC_1_SQRT_2;
+    [
+        Vec2::new(1.0, 0.0),
+        Vec2::new(d, d),
+        Vec2::new(0.0, 1.0),
+        Vec2::new(-d, d),
+        Vec2::new(-1.0, 0.0),
+        Vec2::new(-d, -d),
+        Vec2::new(0.0, -1.0),
+        Vec2::new(d, -d),
+    ]
+};
+
 /// The most nodes: the two ends and each obstacle's octagon.
 const MAX_NODES: usize = 2 + SIDES * MAX_OBSTACLES;
 
@@ -30,23 +46,37 @@ pub enum Way {
     Unreachable,
 }
 
-/// Squared distance from `c` to the segment `a`–`b`, m².
-fn segment_distance_squared(c: Vec2, a: Vec2, b: Vec2) -> f32 {
+/// Whether the segment `a`–`b` keeps out of `o`'s clearance. An end already inside it (a robot
+/// inside a clearance, a target moved onto its edge) may leave or enter it, but the segment
+/// never comes nearer its centre than that end is: nothing passes through a body.
+fn keeps_out(a: Vec2, b: Vec2, o: &Obstacle) -> bool {
     let ab = b - a;
     let len2 = ab.length_squared();
-    let s = if len2 > 0.0 { ((c - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    (a + ab * s - c).length_squared()
+    let (ca, cb) = (o.centre - a, o.centre - b);
+    let (da, db) = (ca.length_squared(), cb.length_squared());
+    let limit = (o.radius * o.radius).min(da).min(db) - 1e-6;
+    // The squared distance from the centre to the segment, compared without a division: past
+    // an end, the end's; along the segment, |ca|² − (ca·ab)² / |ab|².
+    let along = ca.dot(ab);
+    if along <= 0.0 {
+        da >= limit
+    } else if along >= len2 {
+        db >= limit
+    } else {
+        da * len2 - along * along >= limit * len2
+    }
 }
 
-/// Whether the segment `a`–`b` keeps out of every obstacle's clearance. An end already inside
-/// one (a robot inside a clearance, a target moved onto its edge) may leave or enter it, but
-/// the segment never comes nearer its centre than that end is: nothing passes through a body.
+/// Whether the segment `a`–`b` keeps out of every obstacle's clearance ([`keeps_out`]).
 fn clear(a: Vec2, b: Vec2, obstacles: &[Obstacle]) -> bool {
-    obstacles.iter().all(|o| {
-        let limit =
-            (o.radius * o.radius).min((a - o.centre).length_squared()).min((b - o.centre).length_squared());
-        segment_distance_squared(o.centre, a, b) >= limit - 1e-6
-    })
+    obstacles.iter().all(|o| keeps_out(a, b, o))
+}
+
+/// [`clear`], testing first the obstacles `owners` (indices into `obstacles`, or past its end for
+/// none).
+fn clear_owners_first(a: Vec2, b: Vec2, owners: [usize; 2], obstacles: &[Obstacle]) -> bool {
+    owners.iter().filter_map(|&k| obstacles.get(k)).all(|o| keeps_out(a, b, o))
+        && obstacles.iter().enumerate().all(|(k, o)| owners.contains(&k) || keeps_out(a, b, o))
 }
 
 /// A first corner nearer the robot than this is passed for the next one, m: a robot stopped
@@ -62,52 +92,8 @@ pub fn plan(from: Vec2, to: Vec2, obstacles: &[Obstacle], lo: Vec2, hi: Vec2, ga
     if clear(from, to, obstacles) {
         return Way::Direct;
     }
-    // The octagon's corners at R / cos(π/8) keep its sides outside the circle of radius R.
-    let stretch = 1.0 / (core::f32::consts::PI / SIDES as f32).cos();
-    let mut nodes: heapless::Vec<Vec2, MAX_NODES> = heapless::Vec::new();
-    let _ = nodes.push(from);
-    let _ = nodes.push(to);
-    for o in obstacles {
-        let r = (o.radius + gap) * stretch;
-        for k in 0..SIDES {
-            let q = o.centre + Vec2::from_angle(k as f32 * core::f32::consts::TAU / SIDES as f32) * r;
-            let inside_bounds = q.cmpge(lo).all() && q.cmple(hi).all();
-            if inside_bounds && obstacles.iter().all(|p| (q - p.centre).length() >= p.radius) {
-                let _ = nodes.push(q);
-            }
-        }
-    }
-    // A* from the robot (node 0) to the target (node 1), the straight distance to the target
-    // its estimate, the edges tested as nodes are settled.
-    let n = nodes.len();
-    let mut cost = [f32::INFINITY; MAX_NODES];
-    let mut came = [usize::MAX; MAX_NODES];
-    let mut done = [false; MAX_NODES];
-    let mut estimate = [0.0f32; MAX_NODES];
-    for (e, q) in estimate.iter_mut().zip(&nodes) {
-        *e = (*q - to).length();
-    }
-    cost[0] = 0.0;
-    loop {
-        let next = (0..n)
-            .filter(|&i| !done[i] && cost[i].is_finite())
-            .min_by(|&a, &b| (cost[a] + estimate[a]).total_cmp(&(cost[b] + estimate[b])));
-        let Some(i) = next else { return Way::Unreachable };
-        if i == 1 {
-            break;
-        }
-        done[i] = true;
-        for j in 0..n {
-            if done[j] {
-                continue;
-            }
-            let c = cost[i] + (nodes[j] - nodes[i]).length();
-            if c < cost[j] && clear(nodes[i], nodes[j], obstacles) {
-                cost[j] = c;
-                came[j] = i;
-            }
-        }
-    }
+    let (nodes, owners) = corners(from, to, obstacles, lo, hi, gap);
+    let Some(came) = search(&nodes, &owners, obstacles) else { return Way::Unreachable };
     // Back from the target to the node after the robot, and the one after that.
     let (mut k, mut after) = (1, 1);
     while came[k] != 0 {
@@ -116,6 +102,78 @@ pub fn plan(from: Vec2, to: Vec2, obstacles: &[Obstacle], lo: Vec2, hi: Vec2, ga
     }
     let corner = if (nodes[k] - from).length() < CORNER_REACHED_M { nodes[after] } else { nodes[k] };
     Way::Via { corner }
+}
+
+/// The graph's nodes: the robot (0), the target (1), and the corners of the octagon round each
+/// obstacle's clearance that lie inside the bounds and outside every clearance; and beside each
+/// node the obstacle it is a corner of (`usize::MAX` for the ends).
+fn corners(
+    from: Vec2,
+    to: Vec2,
+    obstacles: &[Obstacle],
+    lo: Vec2,
+    hi: Vec2,
+    gap: f32,
+) -> (heapless::Vec<Vec2, MAX_NODES>, heapless::Vec<usize, MAX_NODES>) {
+    // The octagon's corners at R / cos(π/8) keep its sides outside the circle of radius R.
+    let stretch = 1.0 / (core::f32::consts::PI / SIDES as f32).cos();
+    let mut nodes: heapless::Vec<Vec2, MAX_NODES> = heapless::Vec::new();
+    let mut owners: heapless::Vec<usize, MAX_NODES> = heapless::Vec::new();
+    let _ = nodes.push(from);
+    let _ = nodes.push(to);
+    let _ = owners.push(usize::MAX);
+    let _ = owners.push(usize::MAX);
+    for (k, o) in obstacles.iter().enumerate() {
+        let r = (o.radius + gap) * stretch;
+        for dir in CORNERS {
+            let q = o.centre + dir * r;
+            let inside_bounds = q.cmpge(lo).all() && q.cmple(hi).all();
+            if inside_bounds
+                && obstacles.iter().all(|p| (q - p.centre).length_squared() >= p.radius * p.radius)
+            {
+                let _ = nodes.push(q);
+                let _ = owners.push(k);
+            }
+        }
+    }
+    (nodes, owners)
+}
+
+/// A* from the robot (node 0) to the target (node 1) through `nodes`, an edge wherever
+/// [`clear`] says, the straight distance to the target its estimate and the edges tested as
+/// nodes are settled: each node's predecessor on the shortest way, or `None` when there is none.
+/// An edge is tested first against the obstacles its ends are corners of, which block most of
+/// the edges that are blocked (the answer is the same in any order; it comes sooner).
+fn search(nodes: &[Vec2], owners: &[usize], obstacles: &[Obstacle]) -> Option<[usize; MAX_NODES]> {
+    let n = nodes.len();
+    let to = nodes[1];
+    let mut cost = [f32::INFINITY; MAX_NODES];
+    let mut came = [usize::MAX; MAX_NODES];
+    let mut done = [false; MAX_NODES];
+    let mut estimate = [0.0f32; MAX_NODES];
+    for (e, q) in estimate.iter_mut().zip(nodes) {
+        *e = (*q - to).length();
+    }
+    cost[0] = 0.0;
+    loop {
+        let i = (0..n)
+            .filter(|&i| !done[i] && cost[i].is_finite())
+            .min_by(|&a, &b| (cost[a] + estimate[a]).total_cmp(&(cost[b] + estimate[b])))?;
+        if i == 1 {
+            return Some(came);
+        }
+        done[i] = true;
+        for j in 0..n {
+            let c = cost[i] + (nodes[j] - nodes[i]).length();
+            if !done[j]
+                && c < cost[j]
+                && clear_owners_first(nodes[i], nodes[j], [owners[i], owners[j]], obstacles)
+            {
+                cost[j] = c;
+                came[j] = i;
+            }
+        }
+    }
 }
 
 #[cfg(test)]
