@@ -43,6 +43,9 @@ pub struct RobotBelief {
     pub turn_rate: f32,
     /// Time of the detection this belief rests on, s.
     pub seen_at_s: f64,
+    /// When the robot was last seen placed (the tracker restarted its track far from where it
+    /// was: [`crate::filter::robots::RobotTrack::placed_s`]), s.
+    pub placed_s: Option<f64>,
 }
 
 /// What the brain believes about the field.
@@ -152,6 +155,7 @@ impl WorldModel {
                 velocity: flip.point(d.velocity()),
                 turn_rate: d.turn_rate(robot.half_track_m),
                 seen_at_s: tr.last_seen_s,
+                placed_s: tr.placed_s,
             });
         }
         // Ids are distinct, so the unstable sort gives the same order (and needs no buffer).

@@ -56,6 +56,10 @@ pub struct RobotTrack {
     heading: Option<Heading>,
     /// When the last detection was taken, s.
     pub last_seen_s: f64,
+    /// When the robot was last seen placed, s: a detection farther than
+    /// [`TrackerConfig::placed_beyond_m`] from the track's prediction (the referee's or a hand's
+    /// move) restarted the track there.
+    pub placed_s: Option<f64>,
     /// A detection of the frame being taken has been matched to this track.
     taken: bool,
 }
@@ -134,6 +138,7 @@ impl RobotTracker {
                         tr.pos = ConstantVelocity::new(z, Vec2::ZERO, c.position_sigma_m, 1.0);
                         tr.heading = d.heading().map(|h| Heading::new(h, c.heading_sigma_rad));
                         tr.last_seen_s = t;
+                        tr.placed_s = Some(t);
                         continue;
                     }
                     if !tr.pos.correct(z, c.position_sigma_m, f32::INFINITY) {
@@ -154,6 +159,7 @@ impl RobotTracker {
                         pos: ConstantVelocity::new(z, Vec2::ZERO, c.position_sigma_m, 1.0),
                         heading: d.heading().map(|h| Heading::new(h, c.heading_sigma_rad)),
                         last_seen_s: t,
+                        placed_s: None,
                         taken: true,
                     });
                 }
@@ -195,11 +201,14 @@ mod tests {
         let tr = tracker.robot(TeamColor::Yellow, 3).expect("tracked");
         assert!((tr.position() - Vec2::new(-1.25, 0.0)).length() < 1e-3, "{}", tr.position());
         assert!(tr.velocity().length() < 0.01, "at rest: {}", tr.velocity());
+        assert_eq!(tr.placed_s, Some(0.5), "seen placed then");
         // Driven, a frame's move is filtered as before: the velocity follows it.
         for i in 31..60 {
             tracker.update(&frame(f64::from(i) / 60.0, -1.25 + 0.02 * (i - 30) as f32, 0.0));
         }
-        let v = tracker.robot(TeamColor::Yellow, 3).expect("tracked").velocity();
+        let tr = tracker.robot(TeamColor::Yellow, 3).expect("tracked");
+        let v = tr.velocity();
         assert!((v.x - 1.2).abs() < 0.1 && v.y.abs() < 0.05, "{v}");
+        assert_eq!(tr.placed_s, Some(0.5), "driven: not placed again");
     }
 }

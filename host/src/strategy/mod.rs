@@ -197,8 +197,8 @@ pub struct Team {
     choice: Option<Choice>,
     /// The chosen action's row of Table 1, when the decision chose it.
     chosen: Option<action_selection::Candidate>,
-    /// Where each of our robots was on the last tick, m.
-    seen: heapless::Vec<(u8, Vec2), MAX_ROBOTS>,
+    /// The newest detection of our robots the last tick rested on, s.
+    seen_s: Option<f64>,
 }
 
 impl Team {
@@ -326,7 +326,7 @@ impl Team {
         }
         self.places = new_places;
         self.roles = plans.iter().map(|p| (p.id, p.role)).collect();
-        self.seen = scene.ours.iter().map(|r| (r.id, r.position)).collect();
+        self.seen_s = scene.ours.iter().map(|r| r.seen_at_s).reduce(f64::max).or(self.seen_s);
         restart::apply(&cfg.restart, scene, restart, choice.map(|c| c.active()), &mut plans);
         plans
     }
@@ -359,12 +359,11 @@ impl Team {
             })
             .collect();
         let role_of = |id: u8, list: &[(u8, Role)]| list.iter().find(|(i, _)| *i == id).map(|(_, r)| *r);
-        let jump = cfg.roles.placed_jump_m;
-        let placed = jump > 0.0
-            && scene
-                .ours
-                .iter()
-                .any(|r| self.seen.iter().any(|&(id, p)| id == r.id && (r.position - p).length() > jump));
+        // Robots of ours seen placed since the last tick (by the referee for a kickoff, or by
+        // hand): the roles held before say nothing about where they now stand, so they are
+        // assigned afresh, without margins (else the goalkeeper, placed out in the field, kept
+        // its role for the margin and ran back while a kickoff was shot at our goal).
+        let placed = scene.ours.iter().any(|r| r.placed_s.is_some_and(|p| self.seen_s.is_none_or(|s| p > s)));
         let previous: heapless::Vec<Option<Role>, MAX_ROBOTS> = scene
             .ours
             .iter()
@@ -456,6 +455,7 @@ pub(crate) mod tests {
             velocity: Vec2::ZERO,
             turn_rate: 0.0,
             seen_at_s: 0.0,
+            placed_s: None,
         }
     }
 
@@ -507,31 +507,52 @@ pub(crate) mod tests {
         // go afresh, and robot 0 keeps goal. Moved only as far as a robot drives, it keeps
         // them.
         let before = [belief(0, -0.2, 0.3), belief(1, -0.6, 0.1), belief(2, -1.25, 0.0)];
-        let placed = [belief(0, -1.25, 0.0), belief(1, -0.6, 0.1), belief(2, -0.7, 0.27)];
+        // A tick later, the tracker having seen robots 0 and 2 placed (its tracks restarted).
+        let at = |ours: &[RobotBelief], t: f64, placed: bool| -> Vec<RobotBelief> {
+            let moved = |r: &RobotBelief, b: &RobotBelief| (r.position - b.position).length() > 0.1;
+            ours.iter()
+                .zip(&before)
+                .map(|(r, b)| RobotBelief {
+                    seen_at_s: t,
+                    placed_s: if placed && moved(r, b) { Some(t) } else { r.placed_s },
+                    ..*r
+                })
+                .collect()
+        };
+        let spots = [belief(0, -1.25, 0.0), belief(1, -0.6, 0.1), belief(2, -0.7, 0.27)];
+        let placed = at(&spots, 1.0 / 60.0, true);
         let cfg = StrategyConfig::default();
-        let goalie = |team: &mut Team, ours: &[RobotBelief], cfg: &StrategyConfig| {
+        let goalie = |team: &mut Team, ours: &[RobotBelief]| {
             let mut g = None;
             scene_of(Vec2::ZERO, Vec2::ZERO, ours, &[Vec2::new(0.3, 0.0)], |s| {
-                let plans = team.plan(cfg, s, &[], Restart::None);
+                let plans = team.plan(&cfg, s, &[], Restart::None);
                 g = plans.iter().find(|p| p.role == Role::Goalkeeper).map(|p| p.id);
             });
             g
         };
         let mut team = Team::default();
-        assert_eq!(goalie(&mut team, &before, &cfg), Some(2));
+        assert_eq!(goalie(&mut team, &before), Some(2));
         let mut kept = team.clone();
-        assert_eq!(goalie(&mut team, &placed, &cfg), Some(0), "placed: afresh");
-        // The same move with the rule off, or spread over ticks a robot could drive, keeps the
-        // goalkeeper's role where it was.
-        let off = StrategyConfig { roles: RolesConfig { placed_jump_m: 0.0, ..cfg.roles }, ..cfg };
-        assert_eq!(goalie(&mut kept.clone(), &placed, &off), Some(2), "rule off");
-        let mut ours = before;
+        assert_eq!(goalie(&mut team, &placed), Some(0), "placed: afresh");
+        // A tick after, nobody placed since (the tracker still says when they were), robot 2
+        // now the nearer our goal: the margins keep the roles.
+        let mut after = at(&placed, 2.0 / 60.0, false);
+        after[0].position = Vec2::new(0.2, 0.3);
+        after[2].position = Vec2::new(-1.25, 0.0);
+        assert_eq!(after[0].placed_s, Some(1.0 / 60.0));
+        assert_eq!(goalie(&mut Team::default(), &after), Some(2), "the set-up: afresh, robot 2 keeps goal");
+        assert_eq!(goalie(&mut team, &after), Some(0), "the tick after");
+        // The same move not seen as a placement, or spread over ticks a robot could drive,
+        // keeps the goalkeeper's role where it was.
+        assert_eq!(goalie(&mut kept.clone(), &at(&spots, 1.0 / 60.0, false)), Some(2), "not placed");
+        let mut ours = before.to_vec();
         for k in 1..=40 {
             let f = k as f32 / 40.0;
             for (o, (a, b)) in ours.iter_mut().zip(before.iter().zip(&placed)) {
                 o.position = a.position.lerp(b.position, f);
+                o.seen_at_s = f64::from(k) / 60.0;
             }
-            assert_eq!(goalie(&mut kept, &ours, &cfg), Some(2), "driven, step {k}");
+            assert_eq!(goalie(&mut kept, &ours), Some(2), "driven, step {k}");
         }
     }
 

@@ -47,14 +47,9 @@ pub struct RolesConfig {
     pub intruders_for_defender: Option<usize>,
     /// A robot that changes role costs this much time in the assignment, s.
     pub swap_margin_s: f32,
-    /// … and this much when the goalkeeper's role changes hands, s.
+    /// … and this much when the goalkeeper's role changes hands, s. (No margin counts on the
+    /// tick robots of ours are seen placed: [`crate::world::RobotBelief::placed_s`].)
     pub goalkeeper_swap_margin_s: f32,
-    /// A robot of ours seen this far from where it was on the tick before was placed (by the
-    /// referee for a kickoff, or by hand): the roles held before say nothing about where the
-    /// robots now stand, so that tick they are assigned afresh, without margins (else the
-    /// goalkeeper, placed out in the field, kept its role for the margin and ran back while a
-    /// kickoff was shot at our goal); 0 turns it off, m.
-    pub placed_jump_m: f32,
 }
 
 impl Default for RolesConfig {
@@ -66,7 +61,6 @@ impl Default for RolesConfig {
             intruders_for_defender: None,
             swap_margin_s: 0.5,
             goalkeeper_swap_margin_s: 3.0,
-            placed_jump_m: 0.25,
         }
     }
 }
