@@ -482,6 +482,12 @@ impl Brain {
             let c = &self.config;
             self.output.note(Note::ClockRestarted { from_s: self.world.now_s, to_s: frame.t_capture_s });
             self.world = WorldModel::new(c.world, c.robot, c.field);
+            // Everything kept by the old clock's times goes with it: the ball last seen (its
+            // time would be in the new clock's future), the last tick's time, and the team's
+            // state (it compares the times robots are seen placed with its last tick's).
+            self.last_ball = None;
+            self.last_now_s = None;
+            self.team = Team::default();
         }
         self.world.update(frame, self.config.team, self.attack_sign, received_s);
         let now = self.world.now_s;
@@ -944,11 +950,17 @@ mod tests {
         for i in 0..10 {
             b.tick(&frame(3600.0 + f64::from(i) / 60.0), &GameState::RUNNING);
         }
-        let out = b.tick(&frame(0.5), &GameState::RUNNING).clone();
+        // The first frame of the new clock without the ball (hidden): nothing of the old
+        // clock's is kept, no ball remembered from the new clock's future.
+        let mut hidden = DetectionFrame::empty(0, 0.5);
+        hidden.push_robot(RobotDetection::new(TeamColor::Yellow, -0.5, 0.0, Some(0), Some(0.0)));
+        let out = b.tick(&hidden, &GameState::RUNNING).clone();
         assert!(
             out.notes.iter().any(|n| matches!(n, Note::ClockRestarted { to_s, .. } if *to_s == 0.5)),
             "{out:?}"
         );
+        assert_eq!(b.last_ball, None, "a ball of the old clock's");
+        assert_eq!(b.play_ball(), None);
         // The new frames are taken, not ignored as older than the old present.
         let out = run(&mut b, &GameState::RUNNING, 20);
         assert!(b.world().now_s < 1.0, "{}", b.world().now_s);

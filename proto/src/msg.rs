@@ -296,7 +296,7 @@ pub enum GameCommand {
     Stop = 1,
     /// A kickoff is being prepared (for [`GameState::restart_team`]): places, no kick.
     Kickoff = 2,
-    /// Normal play, or a restart being taken (see [`GameState::for_team`]).
+    /// Normal play, or a restart being taken (see the field `GameState::for_team`).
     #[default]
     Running = 3,
     /// A free kick is being prepared (for [`GameState::restart_team`]): keep off the ball.
@@ -343,8 +343,9 @@ pub struct GameState {
     pub yellow_attacks: i8,
     /// The team a restart is for: 0 none, 1 yellow, 2 blue. With [`GameCommand::Running`],
     /// the team taking a restart (the SSL game controller's NORMAL_START after a prepared
-    /// kickoff or penalty, its direct free kick, VSSReferee's game on after a foul): the other
-    /// team keeps off until the ball is in play. Running for no team is play on.
+    /// kickoff or penalty, its direct free kick, VSSReferee's game on after a foul, the host's
+    /// operator's run after a kickoff): the other team keeps off until the ball is in play.
+    /// Running for no team is play on.
     pub for_team: u8,
     /// Yellow's goalkeeper as the referee names it ([`GameState::NO_GOALKEEPER`]: not named).
     #[cfg_attr(feature = "serde", serde(default = "no_goalkeeper"))]

@@ -245,4 +245,45 @@ mod tests {
         assert_eq!(plan(Vec2::new(0.8, 0.0), edge, &[o], lo, hi, 0.03), Way::Direct);
         assert!(matches!(plan(Vec2::new(-0.8, 0.0), edge, &[o], lo, hi, 0.03), Way::Via { .. }));
     }
+
+    #[test]
+    fn the_segment_test_agrees_with_the_distance_to_the_segment_in_any_order() {
+        // A small xorshift: uniform numbers in [0, 1) without a dependency.
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut unit = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let (mut blocked, mut free) = (0, 0);
+        for trial in 0..20_000 {
+            let mut at = || Vec2::new(2.0 * unit() - 1.0, 2.0 * unit() - 1.0);
+            // Now and then a segment of no length.
+            let (a, b) = if trial % 50 == 0 {
+                let p = at();
+                (p, p)
+            } else {
+                (at(), at())
+            };
+            let obstacles: Vec<Obstacle> = (0..1 + trial % 6).map(|_| robot(at())).collect();
+            for o in &obstacles {
+                // The squared distance from the centre to the segment, with a division.
+                let ab = b - a;
+                let len2 = ab.length_squared();
+                let s = if len2 > 0.0 { ((o.centre - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                let d2 = (a + ab * s - o.centre).length_squared();
+                let limit = (o.radius * o.radius)
+                    .min((a - o.centre).length_squared())
+                    .min((b - o.centre).length_squared());
+                if (d2 - limit).abs() > 1e-4 {
+                    assert_eq!(keeps_out(a, b, o), d2 >= limit - 1e-6, "{a} {b} {o:?}");
+                    if d2 >= limit { free += 1 } else { blocked += 1 }
+                }
+            }
+            let owners = [trial % 7, (trial / 7) % 9];
+            assert_eq!(clear_owners_first(a, b, owners, &obstacles), clear(a, b, &obstacles), "{owners:?}");
+        }
+        assert!(blocked > 5000 && free > 5000, "{blocked} blocked, {free} free");
+    }
 }

@@ -532,9 +532,10 @@ impl DetectionSource for SslVision {
     }
 }
 
-/// The game state a game controller's `Referee` message calls: the command (a prepared
-/// restart for its team; the start of a prepared restart, or a forced start, as running), the
-/// score, and the sides (`blue_team_on_positive_half`, else `before`'s).
+/// The game state a game controller's `Referee` message calls: the command (a prepared kickoff
+/// or penalty for its team; its start, and a free kick, as running for the team taking it; a
+/// forced start as running for nobody), the score, and the sides (`blue_team_on_positive_half`,
+/// else `before`'s).
 ///
 /// # Errors
 /// A command number the protocol does not have.

@@ -130,9 +130,10 @@ impl BallInPlay {
             (Phase::Prepared(restart), Some(ours)) => (restart, ours, None),
             (Phase::Taken { restart, ours, from }, _) => (restart, ours, from),
         };
+        // Whose it is, the referee's word on taking it decides (places and kicks agree).
         let restart = match restart {
-            Restart::Kickoff { ours, .. } => Restart::Kickoff { ours, taken: true },
-            Restart::Penalty { ours, .. } => Restart::Penalty { ours, taken: true },
+            Restart::Kickoff { .. } => Restart::Kickoff { ours, taken: true },
+            Restart::Penalty { .. } => Restart::Penalty { ours, taken: true },
             // Our free kick: the active attacker plays it as in normal play.
             _ if ours => {
                 self.phase = Phase::InPlay;
@@ -164,8 +165,9 @@ pub struct RestartConfig {
     /// At a penalty, every robot but the kicker and the defending keeper stands at least this
     /// far behind the ball (on the kicker's side), m: 1 m in the SSL rules.
     pub penalty_behind_m: f32,
-    /// A restart taken is over, and the ball in play, once the ball has moved this far, m (the
-    /// SSL rules' 0.05 m); until then the other team keeps its places.
+    /// A kickoff or penalty taken, or their free kick, is over, and the ball in play, once the
+    /// ball has moved this far, m (the SSL rules' 0.05 m); until then the other team keeps its
+    /// places. (Our free kick is played at once.)
     pub in_play_m: f32,
 }
 
@@ -174,6 +176,9 @@ impl Default for RestartConfig {
         Self { centre_circle_m: 0.25, stop_distance_m: 0.5, penalty_behind_m: 1.0, in_play_m: 0.05 }
     }
 }
+
+/// Points of the stop distance's circle round the ball tried for a robot a wall keeps off it.
+const STOP_CIRCLE_POINTS: usize = 64;
 
 /// Kickoff places of the field players in our half as fractions of (half length, half width),
 /// taken in order by the defenders then the attackers (the goalkeeper keeps goal).
@@ -194,8 +199,8 @@ fn kickoff_place(cfg: &RestartConfig, field: &FieldGeometry, robot: &RobotModel,
 /// Where a team of `n` robots stands for a restart a referee places the robots for (VSSReferee
 /// asks each team): poses in the attack frame, the goalkeeper (the first) on our goal line,
 /// the field players on their kickoff places facing the ball on the centre spot; at our own
-/// kickoff the second stands behind the ball to take it. The same places for every restart:
-/// restart-specific plays (a penalty taker, a goal kick's kicker) are not built yet.
+/// kickoff the second stands behind the ball to take it. (VSSReferee's own restart places are
+/// `io::vssref::restart_places`; the team's places while a restart is played are [`apply`]'s.)
 pub fn placement(
     cfg: &RestartConfig,
     field: &FieldGeometry,
@@ -221,7 +226,8 @@ pub fn placement(
 }
 
 /// The plans turned for `restart`: `kicker` (the attacker that would go to the ball) takes our
-/// kickoff, penalty or free kick; every other plan is moved to a legal place.
+/// kickoff, penalty or free kick; every other plan is moved to a legal place, but the
+/// goalkeeper's at a kickoff and at our penalty (it keeps goal as in play).
 pub fn apply(cfg: &RestartConfig, scene: &Scene, restart: Restart, kicker: Option<u8>, plans: &mut [Plan]) {
     let (hx, hy) = (scene.field.half_length(), scene.field.half_width());
     let face = |p: Vec2| {
@@ -249,7 +255,23 @@ pub fn apply(cfg: &RestartConfig, scene: &Scene, restart: Restart, kicker: Optio
             _ => scene.ball + (Vec2::new(-hx, 0.0) - scene.ball).normalize_or(-Vec2::X) * keep,
         };
         let off = target - scene.ball;
-        on_field(if off.length() < keep { scene.ball + off.normalize_or(-Vec2::X) * keep } else { target })
+        if off.length() >= keep {
+            return on_field(target);
+        }
+        let at = on_field(scene.ball + off.normalize_or(-Vec2::X) * keep);
+        if (at - scene.ball).length() >= keep - 1e-4 {
+            return at;
+        }
+        // Pushed off the field by a wall near the ball: the point of the keep circle on the field
+        // nearest where it would have stood (the clamp alone left it inside the stop distance).
+        (0..STOP_CIRCLE_POINTS)
+            .map(|k| {
+                scene.ball
+                    + Vec2::from_angle(k as f32 * core::f32::consts::TAU / STOP_CIRCLE_POINTS as f32) * keep
+            })
+            .filter(|&q| on_field(q) == q)
+            .min_by(|a, b| (*a - at).length_squared().total_cmp(&(*b - at).length_squared()))
+            .unwrap_or(at)
     };
     let mut k = 0;
     for p in plans.iter_mut() {
@@ -339,6 +361,39 @@ mod tests {
         let taken = p.step(&C, GameCommand::Running, Some(true), ball);
         assert_eq!(taken, Play { restart: Restart::Kickoff { ours: true, taken: true }, kicks: true });
         assert_eq!(p.step(&C, GameCommand::Running, Some(true), Some(Vec2::new(0.2, 0.0))), Play::ON);
+    }
+
+    #[test]
+    fn a_robot_kept_off_the_ball_by_a_wall_still_keeps_the_stop_distance() {
+        use crate::{geom::FieldGeometry, strategy::Plan};
+        let hy = FieldGeometry::ROBOCUP99.half_width();
+        let robot = crate::geom::RobotModel::CMUNITED99;
+        let keep = C.stop_distance_m + robot.radius_m();
+        // The ball 0.2 m off the side wall, robots planned beside it towards the wall, in the
+        // corner and right at it.
+        for ball in [Vec2::new(0.0, hy - 0.2), Vec2::new(1.2, hy - 0.1), Vec2::new(-0.4, -hy + 0.05)] {
+            crate::strategy::tests::scene_of(ball, Vec2::ZERO, &[], &[], |s| {
+                let side = ball.y.signum();
+                let mut plans = [
+                    Plan {
+                        id: 1,
+                        role: Role::Defender,
+                        task: Task::Cover { target: ball + Vec2::new(0.05, 0.15 * side), heading: 0.0 },
+                    },
+                    Plan { id: 2, role: Role::Attacker, task: Task::Shoot { target: Vec2::new(1.37, 0.0) } },
+                    Plan { id: 3, role: Role::Attacker, task: Task::Cover { target: ball, heading: 0.0 } },
+                ];
+                apply(&C, s, Restart::Stop, None, &mut plans);
+                for p in &plans {
+                    let Task::Cover { target, .. } = p.task else { panic!("{p:?}") };
+                    assert!(
+                        (target - ball).length() >= keep - 1e-3,
+                        "{p:?} within the stop distance of {ball}"
+                    );
+                    assert!(target.y.abs() <= hy - robot.radius_m() + 1e-4, "{p:?} off the field");
+                }
+            });
+        }
     }
 
     #[test]
