@@ -444,6 +444,17 @@ impl GameState {
         }
     }
 
+    /// The team a referee's go after this state gives the ball to (running for it, see
+    /// `for_team`): the restart team of a restart prepared or already being taken; none after a
+    /// stop, a halt or a free ball (a free ball is nobody's), or a bad state.
+    pub fn taken_by(&self) -> Option<TeamColor> {
+        let prepared = !matches!(
+            self.command(),
+            Ok(GameCommand::Stop | GameCommand::Halt | GameCommand::FreeBall) | Err(_)
+        );
+        self.restart_team().filter(|_| prepared)
+    }
+
     /// `team`'s goalkeeper, when the referee names one.
     pub fn goalkeeper(&self, team: TeamColor) -> Option<u8> {
         let id = if team == TeamColor::Yellow { self.goalkeeper_yellow } else { self.goalkeeper_blue };
@@ -682,6 +693,15 @@ mod tests {
         let k = GameState::new(GameCommand::Kickoff, 1.0).for_team(TeamColor::Blue);
         assert_eq!((k.command(), k.restart_team()), (Ok(GameCommand::Kickoff), Some(TeamColor::Blue)));
         assert_eq!(GameState { for_team: 3, ..k }.command(), Err(MsgError::RestartTeam(3)));
+        // A go after a prepared restart, or one being taken, is its team's; after a stop, a
+        // halt, a free ball or a bad state, nobody's.
+        assert_eq!(k.taken_by(), Some(TeamColor::Blue));
+        let taken = GameState::new(GameCommand::Running, 1.0).for_team(TeamColor::Yellow);
+        assert_eq!(taken.taken_by(), Some(TeamColor::Yellow));
+        for c in [GameCommand::Stop, GameCommand::Halt, GameCommand::FreeBall] {
+            assert_eq!(GameState::new(c, 1.0).for_team(TeamColor::Blue).taken_by(), None, "{c:?}");
+        }
+        assert_eq!(GameState { for_team: 3, ..k }.taken_by(), None);
     }
 
     #[test]

@@ -125,10 +125,7 @@ impl Call {
             Self::Halt => (GameCommand::Halt, None),
             Self::Stop => (GameCommand::Stop, None),
             Self::Kickoff(team) => (GameCommand::Kickoff, Some(team)),
-            Self::Run => {
-                let taking = matches!(state.command(), Ok(GameCommand::Kickoff | GameCommand::Running));
-                (GameCommand::Running, state.restart_team().filter(|_| taking))
-            }
+            Self::Run => (GameCommand::Running, state.taken_by()),
             Self::Goal(_) => (GameCommand::Stop, None),
         };
         let mut next = GameState { command: command as u8, for_team: 0, ..state };

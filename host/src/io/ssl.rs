@@ -551,13 +551,7 @@ pub fn game_state(r: &wire::Referee, before: GameState) -> Result<GameState, Ref
         // NORMAL_START lets the prepared restart be taken: running for the team that takes it
         // (the brain keeps the other team's robots off until the ball is in play), kept while
         // the controller repeats it. A forced start is running for nobody: in play at once.
-        C::NormalStart => {
-            let taking = matches!(
-                before.command(),
-                Ok(GameCommand::Kickoff | GameCommand::PenaltyKick | GameCommand::Running)
-            );
-            (GameCommand::Running, before.restart_team().filter(|_| taking))
-        }
+        C::NormalStart => (GameCommand::Running, before.taken_by()),
         C::ForceStart => (GameCommand::Running, None),
         C::PrepareKickoffYellow => (GameCommand::Kickoff, Some(TeamColor::Yellow)),
         C::PrepareKickoffBlue => (GameCommand::Kickoff, Some(TeamColor::Blue)),

@@ -196,12 +196,7 @@ pub fn game_state(cmd: &wire::Command, before: GameState) -> Result<GameState, R
         // Game on after a foul: running for the team whose restart it was (the brain keeps the
         // other team off until the ball is in play), kept while it is repeated; the colour a
         // game on carries (proto3's default is blue) is not read. A free ball is nobody's.
-        (wire::Foul::GameOn, _) => before.restart_team().filter(|_| {
-            !matches!(
-                before.command(),
-                Ok(GameCommand::Stop | GameCommand::Halt | GameCommand::FreeBall) | Err(_)
-            )
-        }),
+        (wire::Foul::GameOn, _) => before.taken_by(),
         (_, wire::Color::Yellow) => Some(TeamColor::Yellow),
         (_, wire::Color::Blue) => Some(TeamColor::Blue),
         (_, wire::Color::None) => None,

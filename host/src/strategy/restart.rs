@@ -180,6 +180,11 @@ impl Default for RestartConfig {
 /// Points of the stop distance's circle round the ball tried for a robot a wall keeps off it.
 const STOP_CIRCLE_POINTS: usize = 64;
 
+/// Where our keeper stands on our goal line for a restart (its back 1 cm inside the line), m.
+fn goal_line_x(field: &FieldGeometry, robot: &RobotModel) -> f32 {
+    -field.half_length() + robot.half_size_m + 0.01
+}
+
 /// Kickoff places of the field players in our half as fractions of (half length, half width),
 /// taken in order by the defenders then the attackers (the goalkeeper keeps goal).
 pub const KICKOFF_PLACES: [(f32, f32); 4] = [(-0.55, 0.0), (-0.25, 0.45), (-0.25, -0.45), (-0.45, 0.3)];
@@ -209,7 +214,7 @@ pub fn placement(
     our_kickoff: bool,
 ) -> heapless::Vec<(Vec2, f32), { proto::msg::MAX_COMMANDS }> {
     let mut out = heapless::Vec::new();
-    let keeper = Vec2::new(-field.half_length() + robot.half_size_m + 0.01, 0.0);
+    let keeper = Vec2::new(goal_line_x(field, robot), 0.0);
     let _ = out.push((keeper, 0.0));
     let mut k = 0;
     while out.len() < n.min(out.capacity()) {
@@ -295,7 +300,7 @@ pub fn apply(cfg: &RestartConfig, scene: &Scene, restart: Restart, kicker: Optio
             // Their penalty: our keeper on its goal line before the ball, along the line.
             Restart::Penalty { ours: false, .. } if p.role == Role::Goalkeeper => {
                 let reach = (scene.field.half_goal() - scene.robot.half_size_m).max(0.0);
-                let at = Vec2::new(-hx + scene.robot.half_size_m + 0.01, scene.ball.y.clamp(-reach, reach));
+                let at = Vec2::new(goal_line_x(scene.field, scene.robot), scene.ball.y.clamp(-reach, reach));
                 Task::Cover { target: at, heading: core::f32::consts::FRAC_PI_2 }
             }
             Restart::Penalty { ours, .. } => {
@@ -319,56 +324,56 @@ pub fn apply(cfg: &RestartConfig, scene: &Scene, restart: Restart, kicker: Optio
 mod tests {
     use super::*;
 
-    const C: RestartConfig =
-        RestartConfig { centre_circle_m: 0.25, stop_distance_m: 0.5, penalty_behind_m: 1.0, in_play_m: 0.05 };
-
     #[test]
     fn their_kickoff_keeps_its_places_until_the_ball_has_moved() {
+        let c = RestartConfig::default();
         let mut p = BallInPlay::default();
         let ball = Vec2::ZERO;
         let prepared = Restart::Kickoff { ours: false, taken: false };
         assert_eq!(
-            p.step(&C, GameCommand::Kickoff, Some(false), Some(ball)),
+            p.step(&c, GameCommand::Kickoff, Some(false), Some(ball)),
             Play { restart: prepared, kicks: false }
         );
         // Taken (NORMAL_START, game on): our robots hold off while their kicker is at the ball.
         let taken = Play { restart: Restart::Kickoff { ours: false, taken: true }, kicks: false };
         for dx in [0.0, 0.01, 0.03, 0.049] {
             assert_eq!(
-                p.step(&C, GameCommand::Running, Some(false), Some(Vec2::new(dx, 0.0))),
+                p.step(&c, GameCommand::Running, Some(false), Some(Vec2::new(dx, 0.0))),
                 taken,
                 "{dx}"
             );
         }
         // Hidden a tick: still held.
-        assert_eq!(p.step(&C, GameCommand::Running, Some(false), None), taken);
-        assert_eq!(p.step(&C, GameCommand::Running, Some(false), Some(Vec2::new(0.051, 0.0))), Play::ON);
+        assert_eq!(p.step(&c, GameCommand::Running, Some(false), None), taken);
+        assert_eq!(p.step(&c, GameCommand::Running, Some(false), Some(Vec2::new(0.051, 0.0))), Play::ON);
         // In play it stays, however the ball moves and while the referee repeats its command.
-        assert_eq!(p.step(&C, GameCommand::Running, Some(false), Some(ball)), Play::ON);
+        assert_eq!(p.step(&c, GameCommand::Running, Some(false), Some(ball)), Play::ON);
         // The rule off (a ball that must move a kilometre): held.
         let mut off = BallInPlay::default();
-        let never = RestartConfig { in_play_m: 1000.0, ..C };
+        let never = RestartConfig { in_play_m: 1000.0, ..c };
         off.step(&never, GameCommand::Kickoff, Some(false), Some(ball));
         assert_eq!(off.step(&never, GameCommand::Running, Some(false), Some(Vec2::new(0.5, 0.0))), taken);
     }
 
     #[test]
     fn our_kickoff_is_shot_only_once_taken() {
+        let c = RestartConfig::default();
         let mut p = BallInPlay::default();
         let ball = Some(Vec2::ZERO);
-        let prepared = p.step(&C, GameCommand::Kickoff, Some(true), ball);
+        let prepared = p.step(&c, GameCommand::Kickoff, Some(true), ball);
         assert_eq!(prepared, Play { restart: Restart::Kickoff { ours: true, taken: false }, kicks: false });
-        let taken = p.step(&C, GameCommand::Running, Some(true), ball);
+        let taken = p.step(&c, GameCommand::Running, Some(true), ball);
         assert_eq!(taken, Play { restart: Restart::Kickoff { ours: true, taken: true }, kicks: true });
-        assert_eq!(p.step(&C, GameCommand::Running, Some(true), Some(Vec2::new(0.2, 0.0))), Play::ON);
+        assert_eq!(p.step(&c, GameCommand::Running, Some(true), Some(Vec2::new(0.2, 0.0))), Play::ON);
     }
 
     #[test]
     fn a_robot_kept_off_the_ball_by_a_wall_still_keeps_the_stop_distance() {
+        let c = RestartConfig::default();
         use crate::{geom::FieldGeometry, strategy::Plan};
         let hy = FieldGeometry::ROBOCUP99.half_width();
         let robot = crate::geom::RobotModel::CMUNITED99;
-        let keep = C.stop_distance_m + robot.radius_m();
+        let keep = c.stop_distance_m + robot.radius_m();
         // The ball 0.2 m off the side wall, robots planned beside it towards the wall, in the
         // corner and right at it.
         for ball in [Vec2::new(0.0, hy - 0.2), Vec2::new(1.2, hy - 0.1), Vec2::new(-0.4, -hy + 0.05)] {
@@ -383,7 +388,7 @@ mod tests {
                     Plan { id: 2, role: Role::Attacker, task: Task::Shoot { target: Vec2::new(1.37, 0.0) } },
                     Plan { id: 3, role: Role::Attacker, task: Task::Cover { target: ball, heading: 0.0 } },
                 ];
-                apply(&C, s, Restart::Stop, None, &mut plans);
+                apply(&c, s, Restart::Stop, None, &mut plans);
                 for p in &plans {
                     let Task::Cover { target, .. } = p.task else { panic!("{p:?}") };
                     assert!(
@@ -398,30 +403,31 @@ mod tests {
 
     #[test]
     fn free_kicks_stops_and_forced_starts() {
+        let c = RestartConfig::default();
         let ball = Some(Vec2::new(0.4, 0.3));
         // A direct free kick after a stop (the SSL game controller's): ours is played at once;
         // theirs is kept off as under stop until the ball has moved.
         let mut p = BallInPlay::default();
-        assert_eq!(p.step(&C, GameCommand::Stop, None, ball), Play { restart: Restart::Stop, kicks: false });
-        assert_eq!(p.step(&C, GameCommand::Running, Some(true), ball), Play::ON);
-        p.step(&C, GameCommand::Stop, None, ball);
+        assert_eq!(p.step(&c, GameCommand::Stop, None, ball), Play { restart: Restart::Stop, kicks: false });
+        assert_eq!(p.step(&c, GameCommand::Running, Some(true), ball), Play::ON);
+        p.step(&c, GameCommand::Stop, None, ball);
         let held = Play { restart: Restart::Stop, kicks: false };
-        assert_eq!(p.step(&C, GameCommand::Running, Some(false), ball), held);
-        assert_eq!(p.step(&C, GameCommand::Running, Some(false), ball), held);
+        assert_eq!(p.step(&c, GameCommand::Running, Some(false), ball), held);
+        assert_eq!(p.step(&c, GameCommand::Running, Some(false), ball), held);
         // A forced start (no team's): in play at once.
-        assert_eq!(p.step(&C, GameCommand::Running, None, ball), Play::ON);
+        assert_eq!(p.step(&c, GameCommand::Running, None, ball), Play::ON);
         // A prepared free kick (VSSReferee's): held, our kicker waiting, until game on.
         let mut p = BallInPlay::default();
         let ours = Play { restart: Restart::FreeKick { ours: true }, kicks: false };
-        assert_eq!(p.step(&C, GameCommand::GoalKick, Some(true), ball), ours);
-        assert_eq!(p.step(&C, GameCommand::Running, Some(true), ball), Play::ON);
+        assert_eq!(p.step(&c, GameCommand::GoalKick, Some(true), ball), ours);
+        assert_eq!(p.step(&c, GameCommand::Running, Some(true), ball), Play::ON);
         // Halt holds everything and keeps the phase.
         let mut p = BallInPlay::default();
-        p.step(&C, GameCommand::PenaltyKick, Some(false), ball);
-        assert_eq!(p.step(&C, GameCommand::Halt, None, ball), held);
+        p.step(&c, GameCommand::PenaltyKick, Some(false), ball);
+        assert_eq!(p.step(&c, GameCommand::Halt, None, ball), held);
         let penalty = Play { restart: Restart::Penalty { ours: false, taken: true }, kicks: false };
-        assert_eq!(p.step(&C, GameCommand::Running, Some(false), ball), penalty);
+        assert_eq!(p.step(&c, GameCommand::Running, Some(false), ball), penalty);
         // A brain that begins in running play plays.
-        assert_eq!(BallInPlay::default().step(&C, GameCommand::Running, Some(false), ball), Play::ON);
+        assert_eq!(BallInPlay::default().step(&c, GameCommand::Running, Some(false), ball), Play::ON);
     }
 }
