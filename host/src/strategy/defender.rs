@@ -31,6 +31,10 @@ pub struct DefenderConfig {
     /// A ball nearer our goal line than this is the goalie's: the defender blocks instead of
     /// annoying there (at the ball in our goal mouth, defenders pushed it over the line), m.
     pub annoy_beyond_m: f32,
+    /// A ball a defender clears with no opponent within this distance of it is left to it: no
+    /// attacker goes for it meanwhile (the active one and its supporters keep their places);
+    /// 0 turns the rule off, m.
+    pub clears_alone_m: f32,
 }
 
 impl Default for DefenderConfig {
@@ -44,6 +48,7 @@ impl Default for DefenderConfig {
             clear_zone_x: -0.1,
             annoy_gap_m: 0.06,
             annoy_beyond_m: 0.3,
+            clears_alone_m: 0.5,
         }
     }
 }

@@ -271,6 +271,14 @@ impl Team {
         others.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         let supporters: heapless::Vec<u8, MAX_ROBOTS> =
             others.iter().take(usize::from(n_supporters)).map(|(_, id)| *id).collect();
+        let mut defending: heapless::Vec<(u8, defender::Defending), MAX_ROBOTS> = defenders
+            .iter()
+            .enumerate()
+            .map(|(index, d)| {
+                (d.id, defender::defend(&cfg.defender, scene, d.id, d.position, index, defenders.len()))
+            })
+            .collect();
+        let clearing = one_at_the_ball(cfg, scene, choice, &supporters, &mut defending);
         let mut placed: heapless::Vec<Vec2, MAX_ROBOTS> = heapless::Vec::new();
         let mut new_places: heapless::Vec<(u8, Vec2), MAX_ROBOTS> = heapless::Vec::new();
         let mut passive = 0;
@@ -282,45 +290,55 @@ impl Team {
                     goalkeeper::keep(&cfg.goalkeeper, scene, r.position, r.heading, &blockers).task(r.heading)
                 }
                 Role::Defender => {
-                    let index = defenders.iter().position(|d| d.id == r.id).unwrap_or(0);
-                    defender::defend(&cfg.defender, scene, r.id, r.position, index, defenders.len())
-                        .task(scene)
+                    defending.iter().find(|(id, _)| *id == r.id).map_or(Task::Stop, |(_, d)| d.task(scene))
                 }
-                Role::Attacker => match choice {
-                    Some(Choice::Shoot { by }) if by == r.id => {
-                        Task::Shoot { target: action_selection::shot_target(scene, scene.ball) }
+                Role::Attacker => {
+                    let at_ball = match choice {
+                        // A ball a defender clears is its own: the attackers keep their places
+                        // (three of ours at one ball by our goal pushed it in among them).
+                        _ if clearing => None,
+                        Some(Choice::Shoot { by }) if by == r.id => {
+                            Some(Task::Shoot { target: action_selection::shot_target(scene, scene.ball) })
+                        }
+                        _ if supporters.contains(&r.id) => {
+                            Some(Task::Shoot { target: action_selection::shot_target(scene, scene.ball) })
+                        }
+                        Some(Choice::Pass { from, to }) if from == r.id => {
+                            let to =
+                                scene.ours.iter().find(|o| o.id == to).map_or(scene.ball, |o| o.position);
+                            Some(Task::Shoot { target: to })
+                        }
+                        _ => None,
+                    };
+                    match at_ball {
+                        Some(task) => task,
+                        None => {
+                            let face = |p: Vec2| {
+                                let d = scene.ball - p;
+                                d.y.atan2(d.x)
+                            };
+                            let at = match choice {
+                                // The receiver waits where it is, facing the ball.
+                                Some(Choice::Pass { to, .. }) if to == r.id => r.position,
+                                _ if cfg.variant.spar() => {
+                                    let previous =
+                                        self.places.iter().find(|(i, _)| *i == r.id).map(|(_, p)| *p);
+                                    let s =
+                                        spar::Spar { config: &cfg.spar, scene, me: r.id, placed: &placed };
+                                    s.solve(previous).unwrap_or(r.position)
+                                }
+                                _ => {
+                                    let (fx, fy) = HOLD_PLACES[passive % HOLD_PLACES.len()];
+                                    Vec2::new(fx * scene.field.half_length(), fy * scene.field.half_width())
+                                }
+                            };
+                            passive += 1;
+                            let _ = placed.push(at);
+                            let _ = new_places.push((r.id, at));
+                            Task::Cover { target: at, heading: face(at) }
+                        }
                     }
-                    _ if supporters.contains(&r.id) => {
-                        Task::Shoot { target: action_selection::shot_target(scene, scene.ball) }
-                    }
-                    Some(Choice::Pass { from, to }) if from == r.id => {
-                        let to = scene.ours.iter().find(|o| o.id == to).map_or(scene.ball, |o| o.position);
-                        Task::Shoot { target: to }
-                    }
-                    _ => {
-                        let face = |p: Vec2| {
-                            let d = scene.ball - p;
-                            d.y.atan2(d.x)
-                        };
-                        let at = match choice {
-                            // The receiver waits where it is, facing the ball.
-                            Some(Choice::Pass { to, .. }) if to == r.id => r.position,
-                            _ if cfg.variant.spar() => {
-                                let previous = self.places.iter().find(|(i, _)| *i == r.id).map(|(_, p)| *p);
-                                let s = spar::Spar { config: &cfg.spar, scene, me: r.id, placed: &placed };
-                                s.solve(previous).unwrap_or(r.position)
-                            }
-                            _ => {
-                                let (fx, fy) = HOLD_PLACES[passive % HOLD_PLACES.len()];
-                                Vec2::new(fx * scene.field.half_length(), fy * scene.field.half_width())
-                            }
-                        };
-                        passive += 1;
-                        let _ = placed.push(at);
-                        let _ = new_places.push((r.id, at));
-                        Task::Cover { target: at, heading: face(at) }
-                    }
-                },
+                }
             };
             let _ = plans.push(Plan { id: r.id, role, task });
         }
@@ -404,6 +422,58 @@ impl Team {
             .map(|a| Choice::Shoot { by: a.id });
         (choice, None)
     }
+}
+
+/// With no opponent within [`DefenderConfig::clears_alone_m`] of the ball, one of ours goes for
+/// it, not a clearing defender and the attackers together (three of ours at one ball by our
+/// goal pushed it in among them): whichever is quicker to kick it (T̂). Whether the defenders'
+/// clear stands (the attackers then keep their places); if not, the clearing defenders in
+/// `defending` are turned to blocking.
+fn one_at_the_ball(
+    cfg: &StrategyConfig,
+    scene: &Scene,
+    choice: Option<Choice>,
+    supporters: &[u8],
+    defending: &mut [(u8, defender::Defending)],
+) -> bool {
+    let near = cfg.defender.clears_alone_m;
+    if near <= 0.0 || scene.theirs.iter().any(|o| (*o - scene.ball).length() < near) {
+        return false;
+    }
+    let kick = |id: u8, target: Vec2| {
+        scene
+            .ours
+            .iter()
+            .find(|r| r.id == id)
+            .map_or(f32::INFINITY, |r| action_selection::time_to_kick(scene, Scene::pose(r), target))
+    };
+    let shot = action_selection::shot_target(scene, scene.ball);
+    let attacking = choice
+        .map(|c| c.active())
+        .into_iter()
+        .chain(supporters.iter().copied())
+        .map(|id| kick(id, shot))
+        .fold(f32::INFINITY, f32::min);
+    let clear = defending
+        .iter()
+        .filter_map(|(id, d)| match d {
+            defender::Defending::Clear { target } => Some(kick(*id, *target)),
+            _ => None,
+        })
+        .fold(f32::INFINITY, f32::min);
+    if !clear.is_finite() {
+        return false;
+    }
+    if clear <= attacking {
+        return true;
+    }
+    let count = defending.len();
+    for (index, (_, d)) in defending.iter_mut().enumerate() {
+        if matches!(d, defender::Defending::Clear { .. }) {
+            *d = defender::Defending::Block { at: defender::block_point(&cfg.defender, scene, index, count) };
+        }
+    }
+    false
 }
 
 #[cfg(test)]
@@ -496,6 +566,50 @@ pub(crate) mod tests {
             let plans = Team::default().plan(&cfg, s, &[(4, Role::Goalkeeper)], Restart::None);
             assert_eq!(plans.iter().find(|p| p.id == 4).map(|p| p.role), Some(Role::Goalkeeper));
             assert_eq!(plans.iter().filter(|p| p.role == Role::Goalkeeper).count(), 1, "{plans:?}");
+        });
+    }
+
+    #[test]
+    fn with_no_opponent_near_a_clearing_defender_and_the_attackers_do_not_both_go() {
+        // Seed 11004 against `wall`: the ball at rest by our box, four of ours round it and no
+        // opponent near; a defender cleared while the active attacker and its supporter shot,
+        // and among them they pushed it into our goal.
+        let ours = [
+            belief(0, -1.13, 0.17),
+            belief(1, -0.96, 0.07),
+            belief(2, -1.27, 0.01),
+            belief(3, -1.02, 0.34),
+            belief(4, -0.77, 0.07),
+        ];
+        let roles = [
+            (0, Role::Defender),
+            (1, Role::Defender),
+            (2, Role::Goalkeeper),
+            (3, Role::Attacker),
+            (4, Role::Attacker),
+        ];
+        let ball = Vec2::new(-0.98, 0.23);
+        // Robots of the role going for the ball.
+        let going = |plans: &Plans, role: Role| {
+            plans.iter().filter(|p| p.role == role && matches!(p.task, Task::Shoot { .. })).count()
+        };
+        let far = [Vec2::new(0.75, 0.27), Vec2::new(1.25, 0.18)];
+        scene_of(ball, Vec2::ZERO, &ours, &far, |s| {
+            let cfg = StrategyConfig::default();
+            let plans = Team::default().plan(&cfg, s, &roles, Restart::None);
+            let (d, a) = (going(&plans, Role::Defender), going(&plans, Role::Attacker));
+            assert!(d + a > 0 && (d == 0 || a == 0), "{plans:?}");
+            // Without the rule the defender and both attackers went.
+            let off =
+                StrategyConfig { defender: DefenderConfig { clears_alone_m: 0.0, ..cfg.defender }, ..cfg };
+            let plans = Team::default().plan(&off, s, &roles, Restart::None);
+            assert!(going(&plans, Role::Defender) > 0 && going(&plans, Role::Attacker) > 0, "{plans:?}");
+            // An opponent near the ball (behind it, out of the clear's way): it is contested.
+            let near = [Vec2::new(-1.2, 0.55)];
+            scene_of(ball, Vec2::ZERO, &ours, &near, |s| {
+                let plans = Team::default().plan(&cfg, s, &roles, Restart::None);
+                assert!(going(&plans, Role::Defender) > 0 && going(&plans, Role::Attacker) > 0, "{plans:?}");
+            });
         });
     }
 
