@@ -363,6 +363,17 @@ impl Team {
         let home = Vec2::new(goalkeeper::line_x(gk, scene), 0.0);
         let across = core::f32::consts::FRAC_PI_2;
         let block = defender::block_point(&cfg.defender, scene, 0, 1);
+        // Robots of ours seen placed since the last tick (by the referee for a kickoff, or by
+        // hand): the roles held before say nothing about where they now stand, so they are
+        // assigned afresh, without margins (else the goalkeeper, placed out in the field, kept
+        // its role for the margin and ran back while a kickoff was shot at our goal).
+        let placed = scene.ours.iter().any(|r| r.placed_s.is_some_and(|p| self.seen_s.is_none_or(|s| p > s)));
+        // Then the goalkeeper's cost is T̂ to its place alone: T̂'s heading terms price a robot
+        // placed 2.5 cm from home facing upfield (it turns there on the spot) above one placed
+        // 0.6 m off (1.75 s against 1.60 s), and the one placed in goal stayed a defender while
+        // the goalkeeper ran back. (In play the heading's terms are kept: without them, on the
+        // tuning seeds, +3.75 and +3.49 against `chaser` instead of +3.95 and +3.83.)
+        let home_heading = (!placed).then_some(across);
         let costs: roles::Costs = scene
             .ours
             .iter()
@@ -370,18 +381,13 @@ impl Team {
             .map(|r| {
                 let p = Scene::pose(r);
                 [
-                    motion::time_to(scene.motion, p, home, Some(across), Facing::Either),
+                    motion::time_to(scene.motion, p, home, home_heading, Facing::Either),
                     motion::time_to(scene.motion, p, block, None, Facing::Either),
                     motion::time_to(scene.motion, p, scene.ball, None, Facing::Either),
                 ]
             })
             .collect();
         let role_of = |id: u8, list: &[(u8, Role)]| list.iter().find(|(i, _)| *i == id).map(|(_, r)| *r);
-        // Robots of ours seen placed since the last tick (by the referee for a kickoff, or by
-        // hand): the roles held before say nothing about where they now stand, so they are
-        // assigned afresh, without margins (else the goalkeeper, placed out in the field, kept
-        // its role for the margin and ran back while a kickoff was shot at our goal).
-        let placed = scene.ours.iter().any(|r| r.placed_s.is_some_and(|p| self.seen_s.is_none_or(|s| p > s)));
         let previous: heapless::Vec<Option<Role>, MAX_ROBOTS> = scene
             .ours
             .iter()
@@ -668,6 +674,45 @@ pub(crate) mod tests {
             }
             assert_eq!(goalie(&mut kept, &ours), Some(2), "driven, step {k}");
         }
+    }
+
+    #[test]
+    fn the_robot_placed_in_goal_for_a_kickoff_keeps_goal() {
+        // Seed 1031 against `chaser`: after our goal the referee placed robot 0 in goal, facing
+        // upfield 2.5 cm off the goalkeeper's spot, and the goalkeeper (robot 1) 0.6 m out; by
+        // T̂ with the heading along the line robot 1 kept goal, ran back as the kickoff came at
+        // our goal at 1 m/s, and turned the ball in.
+        let before = [
+            belief(0, -0.83, -0.15),
+            RobotBelief { heading: core::f32::consts::FRAC_PI_2, ..belief(1, -1.28, 0.07) },
+            belief(2, -0.88, 0.14),
+            belief(3, 0.8, -0.2),
+            belief(4, 0.2, -0.02),
+        ];
+        let spots = [(-1.26, 0.0), (-0.75, -0.27), (-0.75, 0.27), (-0.27, -0.19), (-0.27, 0.19)];
+        let placed: Vec<RobotBelief> = before
+            .iter()
+            .zip(spots)
+            .map(|(b, (x, y))| RobotBelief {
+                position: Vec2::new(x, y),
+                heading: 0.0,
+                seen_at_s: 1.0 / 60.0,
+                placed_s: Some(1.0 / 60.0),
+                ..*b
+            })
+            .collect();
+        let cfg = StrategyConfig::default();
+        let mut team = Team::default();
+        let theirs = [Vec2::new(0.3, 0.0)];
+        // (Robot 1 keeping goal before: pinned for the tick.)
+        scene_of(Vec2::new(1.0, -0.2), Vec2::ZERO, &before, &theirs, |s| {
+            team.plan(&cfg, s, &[(1, Role::Goalkeeper)], Restart::None);
+        });
+        assert_eq!(team.role(1), Some(Role::Goalkeeper), "{:?}", team.roles().collect::<Vec<_>>());
+        scene_of(Vec2::ZERO, Vec2::ZERO, &placed, &theirs, |s| {
+            team.plan(&cfg, s, &[], Restart::None);
+        });
+        assert_eq!(team.role(0), Some(Role::Goalkeeper), "{:?}", team.roles().collect::<Vec<_>>());
     }
 
     #[test]
