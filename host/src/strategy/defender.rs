@@ -31,9 +31,10 @@ pub struct DefenderConfig {
     /// A ball nearer our goal line than this is the goalie's: the defender blocks instead of
     /// annoying there (at the ball in our goal mouth, defenders pushed it over the line), m.
     pub annoy_beyond_m: f32,
-    /// A ball a defender clears with no opponent within this distance of it is left to it: no
-    /// attacker goes for it meanwhile (the active one and its supporters keep their places);
-    /// 0 turns the rule off, m.
+    /// With no opponent within this distance of the ball, a clearing defender and the attackers
+    /// do not go for it together: the quicker to kick it (T̂) does, and the other keeps off (the
+    /// attackers their places, the defender blocking: `strategy::one_at_the_ball`); 0 turns the
+    /// rule off, m.
     pub clears_alone_m: f32,
 }
 

@@ -293,9 +293,9 @@ impl Team {
                     defending.iter().find(|(id, _)| *id == r.id).map_or(Task::Stop, |(_, d)| d.task(scene))
                 }
                 Role::Attacker => {
+                    // A ball a defender clears is its own: the attackers keep their places
+                    // (`one_at_the_ball`).
                     let at_ball = match choice {
-                        // A ball a defender clears is its own: the attackers keep their places
-                        // (three of ours at one ball by our goal pushed it in among them).
                         _ if clearing => None,
                         Some(Choice::Shoot { by }) if by == r.id => {
                             Some(Task::Shoot { target: action_selection::shot_target(scene, scene.ball) })
