@@ -36,6 +36,9 @@ pub struct DefenderConfig {
     /// attackers their places, the defender blocking: `strategy::one_at_the_ball`); 0 turns the
     /// rule off, m.
     pub clears_alone_m: f32,
+    /// At most one defender clears, the quickest to kick the ball by T̂; the others block
+    /// (`strategy::one_defender_clears`).
+    pub one_clears: bool,
 }
 
 impl Default for DefenderConfig {
@@ -50,6 +53,7 @@ impl Default for DefenderConfig {
             annoy_gap_m: 0.06,
             annoy_beyond_m: 0.3,
             clears_alone_m: 0.5,
+            one_clears: true,
         }
     }
 }

@@ -199,6 +199,8 @@ pub struct Team {
     chosen: Option<action_selection::Candidate>,
     /// The newest detection of our robots the last tick rested on, s.
     seen_s: Option<f64>,
+    /// Our restart's kicker, kept off the ball by the double-touch rule.
+    double_touch: restart::DoubleTouch,
 }
 
 impl Team {
@@ -243,13 +245,16 @@ impl Team {
             return plans;
         }
         let roles = self.assign_roles(cfg, scene, pinned);
+        // The kicker of our restart, while the double-touch rule keeps it off the ball: never
+        // the active attacker, a supporter or a clearing defender.
+        let barred = self.double_touch.barred(&cfg.restart, scene, restart);
         let defenders: heapless::Vec<&RobotBelief, MAX_ROBOTS> =
             scene.ours.iter().zip(&roles).filter(|(_, r)| **r == Role::Defender).map(|(b, _)| b).collect();
         let attackers: heapless::Vec<Attacker, MAX_ROBOTS> = scene
             .ours
             .iter()
             .zip(&roles)
-            .filter(|(_, r)| **r == Role::Attacker)
+            .filter(|(b, r)| **r == Role::Attacker && Some(b.id) != barred)
             .map(|(b, _)| Attacker { id: b.id, pose: Scene::pose(b) })
             .collect();
         let (choice, chosen) = self.choose(cfg, scene, &attackers, roles.contains(&Role::Goalkeeper));
@@ -278,6 +283,17 @@ impl Team {
                 (d.id, defender::defend(&cfg.defender, scene, d.id, d.position, index, defenders.len()))
             })
             .collect();
+        let count = defending.len();
+        for (index, (id, d)) in defending.iter_mut().enumerate() {
+            if Some(*id) == barred && matches!(d, defender::Defending::Clear { .. }) {
+                *d = defender::Defending::Block {
+                    at: defender::block_point(&cfg.defender, scene, index, count),
+                };
+            }
+        }
+        if cfg.defender.one_clears {
+            one_defender_clears(cfg, scene, &mut defending);
+        }
         let clearing = one_at_the_ball(cfg, scene, choice, &supporters, &mut defending);
         let mut placed: heapless::Vec<Vec2, MAX_ROBOTS> = heapless::Vec::new();
         let mut new_places: heapless::Vec<(u8, Vec2), MAX_ROBOTS> = heapless::Vec::new();
@@ -345,6 +361,7 @@ impl Team {
         self.places = new_places;
         self.roles = plans.iter().map(|p| (p.id, p.role)).collect();
         self.seen_s = scene.ours.iter().map(|r| r.seen_at_s).reduce(f64::max).or(self.seen_s);
+        self.double_touch.taking(&cfg.restart, restart, choice.map(|c| c.active()));
         restart::apply(&cfg.restart, scene, restart, choice.map(|c| c.active()), &mut plans);
         plans
     }
@@ -430,6 +447,36 @@ impl Team {
     }
 }
 
+/// T̂ for our robot `id` to kick the ball towards `target`; infinite for a robot not seen.
+fn kick_time(scene: &Scene, id: u8, target: Vec2) -> f32 {
+    scene
+        .ours
+        .iter()
+        .find(|r| r.id == id)
+        .map_or(f32::INFINITY, |r| action_selection::time_to_kick(scene, Scene::pose(r), target))
+}
+
+/// At most one defender clears (section 4's defenders that never get in each other's way): the
+/// quickest of those whose figure 3 says clear, by T̂ to kick the ball at its clear; the others
+/// block. Two defenders meeting a ball rolling at our goal from either side turned it in
+/// between them.
+fn one_defender_clears(cfg: &StrategyConfig, scene: &Scene, defending: &mut [(u8, defender::Defending)]) {
+    let quickest = defending
+        .iter()
+        .filter_map(|(id, d)| match d {
+            defender::Defending::Clear { target } => Some((kick_time(scene, *id, *target), *id)),
+            _ => None,
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, id)| id);
+    let count = defending.len();
+    for (index, (id, d)) in defending.iter_mut().enumerate() {
+        if matches!(d, defender::Defending::Clear { .. }) && Some(*id) != quickest {
+            *d = defender::Defending::Block { at: defender::block_point(&cfg.defender, scene, index, count) };
+        }
+    }
+}
+
 /// With no opponent within [`DefenderConfig::clears_alone_m`] of the ball, one of ours goes for
 /// it, not a clearing defender and the attackers together (three of ours at one ball by our
 /// goal pushed it in among them): whichever is quicker to kick it (T̂). Whether the defenders'
@@ -446,13 +493,7 @@ fn one_at_the_ball(
     if near <= 0.0 || scene.theirs.iter().any(|o| (*o - scene.ball).length() < near) {
         return false;
     }
-    let kick = |id: u8, target: Vec2| {
-        scene
-            .ours
-            .iter()
-            .find(|r| r.id == id)
-            .map_or(f32::INFINITY, |r| action_selection::time_to_kick(scene, Scene::pose(r), target))
-    };
+    let kick = |id: u8, target: Vec2| kick_time(scene, id, target);
     let shot = action_selection::shot_target(scene, scene.ball);
     let attacking = choice
         .map(|c| c.active())
@@ -620,6 +661,45 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn two_defenders_never_clear_one_ball_together() {
+        // Seed 1059 against `wall`: a ball rolling back at our goal at 1 m/s passed between
+        // our two defenders; both went to clear it, both touched it, and it went in.
+        let ours = [
+            belief(0, -0.81, -0.12),
+            belief(1, -0.87, 0.31),
+            belief(2, -1.29, -0.03),
+            belief(3, 0.41, 0.0),
+            belief(4, -0.16, 0.09),
+        ];
+        let roles = [
+            (0, Role::Defender),
+            (1, Role::Defender),
+            (2, Role::Goalkeeper),
+            (3, Role::Attacker),
+            (4, Role::Attacker),
+        ];
+        let theirs = [
+            Vec2::new(1.28, 0.18),
+            Vec2::new(0.75, -0.27),
+            Vec2::new(0.76, 0.27),
+            Vec2::new(0.47, -0.26),
+            Vec2::new(0.27, 0.19),
+        ];
+        let clearing = |plans: &Plans| {
+            plans.iter().filter(|p| p.role == Role::Defender && matches!(p.task, Task::Shoot { .. })).count()
+        };
+        scene_of(Vec2::new(-0.71, 0.23), Vec2::new(-0.85, -0.5), &ours, &theirs, |s| {
+            let cfg = StrategyConfig::default();
+            let plans = Team::default().plan(&cfg, s, &roles, Restart::None);
+            assert_eq!(clearing(&plans), 1, "{plans:?}");
+            let off =
+                StrategyConfig { defender: DefenderConfig { one_clears: false, ..cfg.defender }, ..cfg };
+            let plans = Team::default().plan(&off, s, &roles, Restart::None);
+            assert_eq!(clearing(&plans), 2, "{plans:?}");
+        });
+    }
+
+    #[test]
     fn robots_placed_for_a_kickoff_take_their_roles_afresh() {
         // Robot 2 keeps goal; robot 0 plays upfield. Then the referee places them for a
         // kickoff: robot 0 by our goal, robot 2 out in our half. The goalkeeper's margin would
@@ -713,6 +793,72 @@ pub(crate) mod tests {
             team.plan(&cfg, s, &[], Restart::None);
         });
         assert_eq!(team.role(0), Some(Role::Goalkeeper), "{:?}", team.roles().collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn our_kicker_keeps_off_the_ball_until_another_robot_touches_it() {
+        // The double-touch rule: after our kickoff (or free kick) the kicker may not play the
+        // ball again before another robot has touched it.
+        let ours = [
+            belief(0, -1.2, 0.0),
+            belief(1, -0.6, 0.1),
+            belief(2, -0.2, 0.3),
+            belief(3, -0.2, -0.3),
+            belief(4, -0.1, 0.0),
+        ];
+        let far = [Vec2::new(1.2, 0.5)];
+        // Who goes for the ball: the active attacker, and no supporter (its kick would be a
+        // touch too).
+        let going = |team: &Team, plans: &Plans| {
+            let active = team.choice().map(|c| c.active());
+            let kicking: Vec<u8> =
+                plans.iter().filter(|p| matches!(p.task, Task::Shoot { .. })).map(|p| p.id).collect();
+            (active, kicking)
+        };
+        for restart in
+            [Restart::Kickoff { ours: true, taken: true }, Restart::FreeKick { ours: true, taken: true }]
+        {
+            for rule in [true, false] {
+                let cfg = StrategyConfig {
+                    restart: RestartConfig { double_touch: rule, ..RestartConfig::default() },
+                    ..StrategyConfig::default()
+                };
+                let mut team = Team::default();
+                let mut kicker = None;
+                scene_of(Vec2::ZERO, Vec2::ZERO, &ours, &far, |s| {
+                    let plans = team.plan(&cfg, s, &[], restart);
+                    kicker = going(&team, &plans).0;
+                });
+                let Some(k) = kicker else { panic!("{restart:?}: nobody takes it") };
+                // Kicked: the ball in play, rolling upfield, nobody else near it.
+                let ball = Vec2::new(0.3, 0.05);
+                scene_of(ball, Vec2::new(1.0, 0.1), &ours, &far, |s| {
+                    let plans = team.plan(&cfg, s, &[], Restart::None);
+                    let (now, kicking) = going(&team, &plans);
+                    assert!(now.is_some(), "{restart:?}: nobody goes");
+                    assert_eq!(now == kicker, !rule, "{restart:?}, rule {rule}: {now:?} after {kicker:?}");
+                    assert_eq!(kicking.contains(&k), !rule, "{restart:?}, rule {rule}: {plans:?}");
+                });
+                // The kicker the only attacker: nobody goes while it is barred; once an opponent
+                // has touched the ball, it does.
+                let only: Vec<(u8, Role)> = (0..5)
+                    .map(|id| match id {
+                        0 => (0, Role::Goalkeeper),
+                        _ if id == k => (id, Role::Attacker),
+                        _ => (id, Role::Defender),
+                    })
+                    .collect();
+                scene_of(ball, Vec2::ZERO, &ours, &far, |s| {
+                    let plans = team.plan(&cfg, s, &only, Restart::None);
+                    assert_eq!(going(&team, &plans).0, (!rule).then_some(k), "{restart:?}, rule {rule}");
+                });
+                let touching = [Vec2::new(0.3, 0.05 - 0.1)];
+                scene_of(ball, Vec2::ZERO, &ours, &touching, |s| {
+                    let plans = team.plan(&cfg, s, &only, Restart::None);
+                    assert_eq!(going(&team, &plans).0, Some(k), "{restart:?}, rule {rule}");
+                });
+            }
+        }
     }
 
     #[test]
@@ -855,7 +1001,8 @@ pub(crate) mod tests {
         // Against the side wall too: the waiting place stays on the field.
         for ball in [Vec2::new(0.3, 0.1), Vec2::new(0.5, hy - 0.03)] {
             scene_of(ball, Vec2::ZERO, &ours, &[Vec2::new(0.8, 0.0)], |s| {
-                let plans = Team::default().plan(&cfg, s, &[], Restart::FreeKick { ours: true });
+                let plans =
+                    Team::default().plan(&cfg, s, &[], Restart::FreeKick { ours: true, taken: false });
                 let near: Vec<_> = plans
                     .iter()
                     .filter(|p| matches!(p.task, Task::Cover { target, .. } if (target - ball).length() < cfg.restart.stop_distance_m))
@@ -868,7 +1015,8 @@ pub(crate) mod tests {
                     plans.iter().all(|p| !matches!(p.task, Task::Shoot { .. } | Task::Intercept)),
                     "{plans:?}"
                 );
-                let plans = Team::default().plan(&cfg, s, &[], Restart::FreeKick { ours: false });
+                let plans =
+                    Team::default().plan(&cfg, s, &[], Restart::FreeKick { ours: false, taken: false });
                 for p in &plans {
                     let Task::Cover { target, .. } = p.task else { panic!("{p:?} plays at their free kick") };
                     assert!((target - ball).length() >= cfg.restart.stop_distance_m, "{p:?}");

@@ -41,10 +41,13 @@ pub enum Restart {
         /// Whether it has been taken.
         taken: bool,
     },
-    /// A free kick (or goal kick) being prepared: ours or theirs.
+    /// A free kick (or goal kick): ours or theirs, prepared, or ours taken (the ball not yet
+    /// in play; theirs taken is played as [`Restart::Stop`]).
     FreeKick {
         /// Whether it is ours.
         ours: bool,
+        /// Whether it has been taken (our team plays it as in normal play).
+        taken: bool,
     },
     /// Play stopped (or their free kick being taken, or a free ball being prepared): keep
     /// away from the ball.
@@ -114,7 +117,7 @@ impl BallInPlay {
             GameCommand::Stop | GameCommand::FreeBall => Restart::Stop,
             GameCommand::Kickoff => Restart::Kickoff { ours: mine, taken: false },
             GameCommand::PenaltyKick => Restart::Penalty { ours: mine, taken: false },
-            GameCommand::FreeKick | GameCommand::GoalKick => Restart::FreeKick { ours: mine },
+            GameCommand::FreeKick | GameCommand::GoalKick => Restart::FreeKick { ours: mine, taken: false },
             GameCommand::Running => return self.running(cfg, ours, ball),
         };
         self.phase = Phase::Prepared(prepared);
@@ -134,11 +137,9 @@ impl BallInPlay {
         let restart = match restart {
             Restart::Kickoff { .. } => Restart::Kickoff { ours, taken: true },
             Restart::Penalty { .. } => Restart::Penalty { ours, taken: true },
-            // Our free kick: the active attacker plays it as in normal play.
-            _ if ours => {
-                self.phase = Phase::InPlay;
-                return Play::ON;
-            }
+            // Our free kick: the active attacker plays it as in normal play (taken, so that the
+            // kicker is known to the double-touch rule until the ball is in play).
+            _ if ours => Restart::FreeKick { ours: true, taken: true },
             // Theirs (after a stop or a prepared one): as under stop.
             _ => Restart::Stop,
         };
@@ -169,11 +170,71 @@ pub struct RestartConfig {
     /// ball has moved this far, m (the SSL rules' 0.05 m); until then the other team keeps its
     /// places. (Our free kick is played at once.)
     pub in_play_m: f32,
+    /// The double-touch rule (the SSL rules: after a kickoff or a free kick the kicker must not
+    /// touch the ball again before another robot has): our kicker keeps off the ball until
+    /// the ball is seen within [`RestartConfig::touch_reach_m`] of another robot or play
+    /// stops ([`DoubleTouch`]). Off for leagues without it.
+    pub double_touch: bool,
+    /// A robot touches the ball, for the double-touch rule, when the ball's centre is within
+    /// this of the robot's side (its half size and the ball's radius beyond its centre), m.
+    pub touch_reach_m: f32,
 }
 
 impl Default for RestartConfig {
     fn default() -> Self {
-        Self { centre_circle_m: 0.25, stop_distance_m: 0.5, penalty_behind_m: 1.0, in_play_m: 0.05 }
+        Self {
+            centre_circle_m: 0.25,
+            stop_distance_m: 0.5,
+            penalty_behind_m: 1.0,
+            in_play_m: 0.05,
+            double_touch: true,
+            touch_reach_m: 0.01,
+        }
+    }
+}
+
+/// The double-touch rule: the robot that took our kickoff or free kick, kept off the ball
+/// once it is in play until another robot has touched it (seen within reach of it) or play
+/// stops. The kicker is the one going for the ball while the restart is taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DoubleTouch {
+    kicker: Option<u8>,
+}
+
+impl DoubleTouch {
+    /// The robot kept off the ball this tick under `restart`, from the kickers of the ticks
+    /// before; a touch by another robot (ours or theirs) or another restart ends it.
+    pub fn barred(&mut self, cfg: &RestartConfig, scene: &Scene, restart: Restart) -> Option<u8> {
+        match restart {
+            Restart::None => {}
+            Restart::Kickoff { ours: true, taken: true } | Restart::FreeKick { ours: true, taken: true } => {
+                return None;
+            }
+            _ => {
+                self.kicker = None;
+                return None;
+            }
+        }
+        let k = self.kicker?;
+        let reach = scene.robot.half_size_m + scene.ball_radius_m + cfg.touch_reach_m;
+        let mut others =
+            scene.ours.iter().filter(|r| r.id != k).map(|r| r.position).chain(scene.theirs.iter().copied());
+        if others.any(|p| (p - scene.ball).length() <= reach) {
+            self.kicker = None;
+        }
+        self.kicker
+    }
+
+    /// Records `kicker`, the robot going for the ball while `restart` is taken (ours).
+    pub fn taking(&mut self, cfg: &RestartConfig, restart: Restart, kicker: Option<u8>) {
+        if cfg.double_touch
+            && matches!(
+                restart,
+                Restart::Kickoff { ours: true, taken: true } | Restart::FreeKick { ours: true, taken: true }
+            )
+        {
+            self.kicker = kicker;
+        }
     }
 }
 
@@ -314,7 +375,8 @@ pub fn apply(cfg: &RestartConfig, scene: &Scene, restart: Restart, kicker: Optio
                 };
                 cover(keep_off(Task::Cover { target: Vec2::new(x, at.y), heading: 0.0 }))
             }
-            Restart::FreeKick { ours: true } if kicks => waits(),
+            Restart::FreeKick { ours: true, taken: true } => continue,
+            Restart::FreeKick { ours: true, taken: false } if kicks => waits(),
             Restart::FreeKick { .. } | Restart::Stop => cover(keep_off(p.task)),
         };
     }
@@ -409,7 +471,10 @@ mod tests {
         // theirs is kept off as under stop until the ball has moved.
         let mut p = BallInPlay::default();
         assert_eq!(p.step(&c, GameCommand::Stop, None, ball), Play { restart: Restart::Stop, kicks: false });
-        assert_eq!(p.step(&c, GameCommand::Running, Some(true), ball), Play::ON);
+        let taken = Play { restart: Restart::FreeKick { ours: true, taken: true }, kicks: true };
+        assert_eq!(p.step(&c, GameCommand::Running, Some(true), ball), taken);
+        let moved = ball.map(|b| b + Vec2::new(0.051, 0.0));
+        assert_eq!(p.step(&c, GameCommand::Running, Some(true), moved), Play::ON);
         p.step(&c, GameCommand::Stop, None, ball);
         let held = Play { restart: Restart::Stop, kicks: false };
         assert_eq!(p.step(&c, GameCommand::Running, Some(false), ball), held);
@@ -418,9 +483,9 @@ mod tests {
         assert_eq!(p.step(&c, GameCommand::Running, None, ball), Play::ON);
         // A prepared free kick (VSSReferee's): held, our kicker waiting, until game on.
         let mut p = BallInPlay::default();
-        let ours = Play { restart: Restart::FreeKick { ours: true }, kicks: false };
+        let ours = Play { restart: Restart::FreeKick { ours: true, taken: false }, kicks: false };
         assert_eq!(p.step(&c, GameCommand::GoalKick, Some(true), ball), ours);
-        assert_eq!(p.step(&c, GameCommand::Running, Some(true), ball), Play::ON);
+        assert_eq!(p.step(&c, GameCommand::Running, Some(true), ball), taken);
         // Halt holds everything and keeps the phase.
         let mut p = BallInPlay::default();
         p.step(&c, GameCommand::PenaltyKick, Some(false), ball);
