@@ -795,17 +795,22 @@ pub(crate) mod tests {
         assert_eq!(team.role(0), Some(Role::Goalkeeper), "{:?}", team.roles().collect::<Vec<_>>());
     }
 
-    #[test]
-    fn our_kicker_keeps_off_the_ball_until_another_robot_touches_it() {
-        // The double-touch rule: after our kickoff (or free kick) the kicker may not play the
-        // ball again before another robot has touched it.
-        let ours = [
+    /// Five of ours in our half, as for a kickoff: a goalkeeper, a defender and three forward.
+    fn kickoff_lineup() -> [RobotBelief; 5] {
+        [
             belief(0, -1.2, 0.0),
             belief(1, -0.6, 0.1),
             belief(2, -0.2, 0.3),
             belief(3, -0.2, -0.3),
             belief(4, -0.1, 0.0),
-        ];
+        ]
+    }
+
+    #[test]
+    fn our_kicker_keeps_off_the_ball_until_another_robot_touches_it() {
+        // The double-touch rule: after our kickoff (or free kick) the kicker may not play the
+        // ball again before another robot has touched it.
+        let ours = kickoff_lineup();
         let far = [Vec2::new(1.2, 0.5)];
         // Who goes for the ball: the active attacker, and no supporter (its kick would be a
         // touch too).
@@ -863,13 +868,7 @@ pub(crate) mod tests {
 
     #[test]
     fn kickoffs_and_stops_take_legal_places() {
-        let ours = [
-            belief(0, -1.2, 0.0),
-            belief(1, -0.6, 0.1),
-            belief(2, -0.2, 0.3),
-            belief(3, -0.2, -0.3),
-            belief(4, -0.1, 0.0),
-        ];
+        let ours = kickoff_lineup();
         scene_of(Vec2::ZERO, Vec2::ZERO, &ours, &[Vec2::new(0.3, 0.0)], |s| {
             let cfg = StrategyConfig::default();
             let circle = cfg.restart.centre_circle_m;
