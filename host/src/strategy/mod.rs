@@ -628,13 +628,7 @@ pub(crate) mod tests {
             belief(3, -1.02, 0.34),
             belief(4, -0.77, 0.07),
         ];
-        let roles = [
-            (0, Role::Defender),
-            (1, Role::Defender),
-            (2, Role::Goalkeeper),
-            (3, Role::Attacker),
-            (4, Role::Attacker),
-        ];
+        let roles = TWO_DEFENDERS_KEEPER_2;
         let ball = Vec2::new(-0.98, 0.23);
         // Robots of the role going for the ball.
         let going = |plans: &Plans, role: Role| {
@@ -671,13 +665,7 @@ pub(crate) mod tests {
             belief(3, 0.41, 0.0),
             belief(4, -0.16, 0.09),
         ];
-        let roles = [
-            (0, Role::Defender),
-            (1, Role::Defender),
-            (2, Role::Goalkeeper),
-            (3, Role::Attacker),
-            (4, Role::Attacker),
-        ];
+        let roles = TWO_DEFENDERS_KEEPER_2;
         let theirs = [
             Vec2::new(1.28, 0.18),
             Vec2::new(0.75, -0.27),
@@ -794,6 +782,15 @@ pub(crate) mod tests {
         });
         assert_eq!(team.role(0), Some(Role::Goalkeeper), "{:?}", team.roles().collect::<Vec<_>>());
     }
+
+    /// Roles pinned for five: defenders 0 and 1, goalkeeper 2, attackers 3 and 4.
+    const TWO_DEFENDERS_KEEPER_2: [(u8, Role); 5] = [
+        (0, Role::Defender),
+        (1, Role::Defender),
+        (2, Role::Goalkeeper),
+        (3, Role::Attacker),
+        (4, Role::Attacker),
+    ];
 
     /// Five of ours in our half, as for a kickoff: a goalkeeper, a defender and three forward.
     fn kickoff_lineup() -> [RobotBelief; 5] {
