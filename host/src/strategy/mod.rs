@@ -283,14 +283,7 @@ impl Team {
                 (d.id, defender::defend(&cfg.defender, scene, d.id, d.position, index, defenders.len()))
             })
             .collect();
-        let count = defending.len();
-        for (index, (id, d)) in defending.iter_mut().enumerate() {
-            if Some(*id) == barred && matches!(d, defender::Defending::Clear { .. }) {
-                *d = defender::Defending::Block {
-                    at: defender::block_point(&cfg.defender, scene, index, count),
-                };
-            }
-        }
+        block_clears(cfg, scene, &mut defending, |id| Some(id) == barred);
         if cfg.defender.one_clears {
             one_defender_clears(cfg, scene, &mut defending);
         }
@@ -461,17 +454,32 @@ fn kick_time(scene: &Scene, id: u8, target: Vec2) -> f32 {
 /// block. Two defenders meeting a ball rolling at our goal from either side turned it in
 /// between them.
 fn one_defender_clears(cfg: &StrategyConfig, scene: &Scene, defending: &mut [(u8, defender::Defending)]) {
-    let quickest = defending
+    let quickest = quickest_clear(scene, defending).map(|(id, _)| id);
+    block_clears(cfg, scene, defending, |id| Some(id) != quickest);
+}
+
+/// The clearing defender of `defending` quickest to kick the ball at its clear, and its T̂ (s).
+fn quickest_clear(scene: &Scene, defending: &[(u8, defender::Defending)]) -> Option<(u8, f32)> {
+    defending
         .iter()
         .filter_map(|(id, d)| match d {
-            defender::Defending::Clear { target } => Some((kick_time(scene, *id, *target), *id)),
+            defender::Defending::Clear { target } => Some((*id, kick_time(scene, *id, *target))),
             _ => None,
         })
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, id)| id);
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// Turns the clearing defenders of `defending` that `turned` picks (by id) to blocking, each on
+/// its place of the blocking arc.
+fn block_clears(
+    cfg: &StrategyConfig,
+    scene: &Scene,
+    defending: &mut [(u8, defender::Defending)],
+    turned: impl Fn(u8) -> bool,
+) {
     let count = defending.len();
     for (index, (id, d)) in defending.iter_mut().enumerate() {
-        if matches!(d, defender::Defending::Clear { .. }) && Some(*id) != quickest {
+        if matches!(d, defender::Defending::Clear { .. }) && turned(*id) {
             *d = defender::Defending::Block { at: defender::block_point(&cfg.defender, scene, index, count) };
         }
     }
@@ -493,33 +501,20 @@ fn one_at_the_ball(
     if near <= 0.0 || scene.theirs.iter().any(|o| (*o - scene.ball).length() < near) {
         return false;
     }
-    let kick = |id: u8, target: Vec2| kick_time(scene, id, target);
+    let Some((_, clear)) = quickest_clear(scene, defending).filter(|(_, t)| t.is_finite()) else {
+        return false;
+    };
     let shot = action_selection::shot_target(scene, scene.ball);
     let attacking = choice
         .map(|c| c.active())
         .into_iter()
         .chain(supporters.iter().copied())
-        .map(|id| kick(id, shot))
+        .map(|id| kick_time(scene, id, shot))
         .fold(f32::INFINITY, f32::min);
-    let clear = defending
-        .iter()
-        .filter_map(|(id, d)| match d {
-            defender::Defending::Clear { target } => Some(kick(*id, *target)),
-            _ => None,
-        })
-        .fold(f32::INFINITY, f32::min);
-    if !clear.is_finite() {
-        return false;
-    }
     if clear <= attacking {
         return true;
     }
-    let count = defending.len();
-    for (index, (_, d)) in defending.iter_mut().enumerate() {
-        if matches!(d, defender::Defending::Clear { .. }) {
-            *d = defender::Defending::Block { at: defender::block_point(&cfg.defender, scene, index, count) };
-        }
-    }
+    block_clears(cfg, scene, defending, |_| true);
     false
 }
 
@@ -651,6 +646,26 @@ pub(crate) mod tests {
                 let plans = Team::default().plan(&cfg, s, &roles, Restart::None);
                 assert!(going(&plans, Role::Defender) > 0 && going(&plans, Role::Attacker) > 0, "{plans:?}");
             });
+            // Which goes is which is quicker: here the defender (the attackers keep off).
+            assert!(d > 0, "{plans:?}");
+        });
+        // An attacker right behind the ball facing their goal, the defenders well back: the
+        // attacker goes, and the defenders block instead of clearing.
+        let quick = [
+            belief(0, -1.25, -0.2),
+            belief(1, -1.22, 0.0),
+            belief(2, -1.28, 0.0),
+            RobotBelief { heading: 0.0, ..belief(3, -1.08, 0.23) },
+            belief(4, -0.3, -0.3),
+        ];
+        scene_of(ball, Vec2::ZERO, &quick, &far, |s| {
+            let cfg = StrategyConfig::default();
+            let plans = Team::default().plan(&cfg, s, &roles, Restart::None);
+            assert!(going(&plans, Role::Attacker) > 0 && going(&plans, Role::Defender) == 0, "{plans:?}");
+            let off =
+                StrategyConfig { defender: DefenderConfig { clears_alone_m: 0.0, ..cfg.defender }, ..cfg };
+            let plans = Team::default().plan(&off, s, &roles, Restart::None);
+            assert!(going(&plans, Role::Defender) > 0, "the defender clears with the rule off: {plans:?}");
         });
     }
 

@@ -168,7 +168,8 @@ pub struct RestartConfig {
     pub penalty_behind_m: f32,
     /// A kickoff or penalty taken, or their free kick, is over, and the ball in play, once the
     /// ball has moved this far, m (the SSL rules' 0.05 m); until then the other team keeps its
-    /// places. (Our free kick is played at once.)
+    /// places. (Our free kick, taken, is played as in normal play meanwhile: the distance only
+    /// ends the double-touch rule's wait for its kicker to be known.)
     pub in_play_m: f32,
     /// The double-touch rule (the SSL rules: after a kickoff or a free kick the kicker must not
     /// touch the ball again before another robot has): our kicker keeps off the ball until
@@ -205,15 +206,12 @@ impl DoubleTouch {
     /// The robot kept off the ball this tick under `restart`, from the kickers of the ticks
     /// before; a touch by another robot (ours or theirs) or another restart ends it.
     pub fn barred(&mut self, cfg: &RestartConfig, scene: &Scene, restart: Restart) -> Option<u8> {
-        match restart {
-            Restart::None => {}
-            Restart::Kickoff { ours: true, taken: true } | Restart::FreeKick { ours: true, taken: true } => {
-                return None;
-            }
-            _ => {
+        if restart != Restart::None {
+            // Ours being taken: its kicker plays. Any other restart ends the rule's wait.
+            if !Self::ours_taken(restart) {
                 self.kicker = None;
-                return None;
             }
+            return None;
         }
         let k = self.kicker?;
         let reach = scene.robot.half_size_m + scene.ball_radius_m + cfg.touch_reach_m;
@@ -227,14 +225,17 @@ impl DoubleTouch {
 
     /// Records `kicker`, the robot going for the ball while `restart` is taken (ours).
     pub fn taking(&mut self, cfg: &RestartConfig, restart: Restart, kicker: Option<u8>) {
-        if cfg.double_touch
-            && matches!(
-                restart,
-                Restart::Kickoff { ours: true, taken: true } | Restart::FreeKick { ours: true, taken: true }
-            )
-        {
+        if cfg.double_touch && Self::ours_taken(restart) {
             self.kicker = kicker;
         }
+    }
+
+    /// Our kickoff or free kick, taken: the restarts the rule is for.
+    fn ours_taken(restart: Restart) -> bool {
+        matches!(
+            restart,
+            Restart::Kickoff { ours: true, taken: true } | Restart::FreeKick { ours: true, taken: true }
+        )
     }
 }
 
@@ -467,7 +468,8 @@ mod tests {
     fn free_kicks_stops_and_forced_starts() {
         let c = RestartConfig::default();
         let ball = Some(Vec2::new(0.4, 0.3));
-        // A direct free kick after a stop (the SSL game controller's): ours is played at once;
+        // A direct free kick after a stop (the SSL game controller's): ours is played as in normal
+        // play, taken until the ball has moved (the double-touch rule then knows its kicker);
         // theirs is kept off as under stop until the ball has moved.
         let mut p = BallInPlay::default();
         assert_eq!(p.step(&c, GameCommand::Stop, None, ball), Play { restart: Restart::Stop, kicks: false });
