@@ -150,7 +150,7 @@ fn logistic(x: f32) -> f32 {
 }
 
 /// The opponents' earliest time to `p` at the assumed speed, s (infinite with no opponents).
-fn opponents_time(cfg: &SelectionConfig, scene: &Scene, p: Vec2) -> f32 {
+pub fn opponents_time(cfg: &SelectionConfig, scene: &Scene, p: Vec2) -> f32 {
     let reach = scene.robot.half_size_m + scene.ball_radius_m;
     scene
         .theirs

@@ -5,7 +5,9 @@
 //! leaves the least of the goal open; teammates between the ball and the goal (the defenders)
 //! shadow part of it, and the goalie bisects the widest part they leave open (section 4: the
 //! goalkeeper and the defenders cover different angles). A slow ball in our box it clears, away
-//! from our goal; a ball already behind its line it blocks on the line at the ball, or at the
+//! from our goal, when it gets to it first (the strategy's `goalie_first`: T̂ to kick it
+//! against the opponents' reach time; an opponent there first shot past a goalie gone round
+//! the ball, off its line, and the goalie keeps its place instead); a ball already behind its line it blocks on the line at the ball, or at the
 //! post for one beside the goal on its way in along the end wall (it cannot get behind it, and
 //! keeping off it would leave its way in open). It holds still, as a wall, by a ball pinned
 //! between it and an opponent, and by a ball behind its line within its corners' reach when it
@@ -54,6 +56,11 @@ pub struct GoalkeeperConfig {
     /// teammates near the ball, kept off only as far as bodies touching and not slowed near,
     /// not by a robot's clearance (opponents crowd our goal mouth).
     pub contests_opponents: bool,
+    /// The goalie clears only a ball it can kick at the clear (T̂) before any opponent reaches
+    /// it (at the action selection's opponent speed); otherwise it keeps its place on the
+    /// bisector: going round the ball to clear it took it off its line, and the opponent there
+    /// first shot past it.
+    pub clear_first: bool,
 }
 
 impl Default for GoalkeeperConfig {
@@ -71,6 +78,7 @@ impl Default for GoalkeeperConfig {
             pinned_gap_m: 0.05,
             along_line_deg: 20.0,
             contests_opponents: true,
+            clear_first: true,
         }
     }
 }

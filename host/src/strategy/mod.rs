@@ -296,7 +296,18 @@ impl Team {
                 Role::Goalkeeper => {
                     let blockers: heapless::Vec<Vec2, MAX_ROBOTS> =
                         defenders.iter().map(|d| d.position).collect();
-                    goalkeeper::keep(&cfg.goalkeeper, scene, r.position, r.heading, &blockers).task(r.heading)
+                    let keeping =
+                        match goalkeeper::keep(&cfg.goalkeeper, scene, r.position, r.heading, &blockers) {
+                            goalkeeper::Keeping::Clear { target }
+                                if !goalie_first(cfg, scene, r.id, target) =>
+                            {
+                                goalkeeper::Keeping::Position {
+                                    at: goalkeeper::bisector_point(&cfg.goalkeeper, scene, &blockers),
+                                }
+                            }
+                            k => k,
+                        };
+                    keeping.task(r.heading)
                 }
                 Role::Defender => {
                     defending.iter().find(|(id, _)| *id == r.id).map_or(Task::Stop, |(_, d)| d.task(scene))
@@ -378,23 +389,28 @@ impl Team {
         // assigned afresh, without margins (else the goalkeeper, placed out in the field, kept
         // its role for the margin and ran back while a kickoff was shot at our goal).
         let placed = scene.ours.iter().any(|r| r.placed_s.is_some_and(|p| self.seen_s.is_none_or(|s| p > s)));
-        // Then the goalkeeper's cost is T̂ to its place alone: T̂'s heading terms price a robot
-        // placed 2.5 cm from home facing upfield (it turns there on the spot) above one placed
-        // 0.6 m off (1.75 s against 1.60 s), and the one placed in goal stayed a defender while
-        // the goalkeeper ran back. (In play the heading's terms are kept: without them, on the
-        // tuning seeds, +3.75 and +3.49 against `chaser` instead of +3.95 and +3.83.)
-        let home_heading = (!placed).then_some(across);
+        // Then the costs are T̂'s distance term alone: its heading terms priced a robot placed
+        // 2.5 cm from home facing upfield (it turns there on the spot) above one placed 0.6 m
+        // off (1.75 s against 1.60 s), and the turn to the way there one left 4.5 cm off with
+        // its tracked heading mid-way through the placement's jump (0.64 s against 0.70 s);
+        // the one in goal played defender while the goalkeeper ran back. (In play the heading's
+        // terms are kept: without them, on the tuning seeds, +3.75 and +3.49 against `chaser`
+        // instead of +3.95 and +3.83.)
+        let cost = |p: Pose, to: Vec2, heading: Option<f32>| {
+            if placed {
+                let [c0, c1, ..] = scene.motion.reach_estimate.coefficients;
+                c0 + c1 * (to - p.position).length()
+            } else {
+                motion::time_to(scene.motion, p, to, heading, Facing::Either)
+            }
+        };
         let costs: roles::Costs = scene
             .ours
             .iter()
             .take(n)
             .map(|r| {
                 let p = Scene::pose(r);
-                [
-                    motion::time_to(scene.motion, p, home, home_heading, Facing::Either),
-                    motion::time_to(scene.motion, p, block, None, Facing::Either),
-                    motion::time_to(scene.motion, p, scene.ball, None, Facing::Either),
-                ]
+                [cost(p, home, Some(across)), cost(p, block, None), cost(p, scene.ball, None)]
             })
             .collect();
         let role_of = |id: u8, list: &[(u8, Role)]| list.iter().find(|(i, _)| *i == id).map(|(_, r)| *r);
@@ -447,6 +463,13 @@ fn kick_time(scene: &Scene, id: u8, target: Vec2) -> f32 {
         .iter()
         .find(|r| r.id == id)
         .map_or(f32::INFINITY, |r| action_selection::time_to_kick(scene, Scene::pose(r), target))
+}
+
+/// Whether our goalie `id` kicks the ball at `target` (T̂) before any opponent
+/// reaches it to clear it (always, with [`GoalkeeperConfig::clear_first`] off).
+fn goalie_first(cfg: &StrategyConfig, scene: &Scene, id: u8, target: Vec2) -> bool {
+    !cfg.goalkeeper.clear_first
+        || kick_time(scene, id, target) <= action_selection::opponents_time(&cfg.selection, scene, scene.ball)
 }
 
 /// At most one defender clears (section 4's defenders that never get in each other's way): the
@@ -670,6 +693,40 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn the_goalie_clears_only_a_ball_it_gets_to_first() {
+        // Seed 9049 against `chaser`: the goalie went round a slow ball by its post to clear it,
+        // an opponent got there first and shot past it, off its line.
+        let ours = [
+            belief(0, -0.9, 0.3),
+            belief(1, -0.9, -0.3),
+            belief(2, -1.27, 0.1),
+            belief(3, 0.3, 0.3),
+            belief(4, 0.3, -0.3),
+        ];
+        let roles = TWO_DEFENDERS_KEEPER_2;
+        let cfg = StrategyConfig::default();
+        let ball = Vec2::new(-1.17, 0.31);
+        let goalie = |cfg: &StrategyConfig, theirs: &[Vec2]| {
+            let mut task = Task::Stop;
+            scene_of(ball, Vec2::ZERO, &ours, theirs, |s| {
+                task = Team::default()
+                    .plan(cfg, s, &roles, Restart::None)
+                    .iter()
+                    .find(|p| p.id == 2)
+                    .map_or(Task::Stop, |p| p.task);
+            });
+            task
+        };
+        let far = [Vec2::new(0.8, 0.0)];
+        assert!(matches!(goalie(&cfg, &far), Task::Shoot { .. }), "{:?}", goalie(&cfg, &far));
+        let near = [Vec2::new(-1.08, 0.56)];
+        assert!(matches!(goalie(&cfg, &near), Task::Cover { .. }), "{:?}", goalie(&cfg, &near));
+        let off =
+            StrategyConfig { goalkeeper: GoalkeeperConfig { clear_first: false, ..cfg.goalkeeper }, ..cfg };
+        assert!(matches!(goalie(&off, &near), Task::Shoot { .. }), "{:?}", goalie(&off, &near));
+    }
+
+    #[test]
     fn two_defenders_never_clear_one_ball_together() {
         // Seed 1059 against `wall`: a ball rolling back at our goal at 1 m/s passed between
         // our two defenders; both went to clear it, both touched it, and it went in.
@@ -793,6 +850,35 @@ pub(crate) mod tests {
         });
         assert_eq!(team.role(1), Some(Role::Goalkeeper), "{:?}", team.roles().collect::<Vec<_>>());
         scene_of(Vec2::ZERO, Vec2::ZERO, &placed, &theirs, |s| {
+            team.plan(&cfg, s, &[], Restart::None);
+        });
+        assert_eq!(team.role(0), Some(Role::Goalkeeper), "{:?}", team.roles().collect::<Vec<_>>());
+        // Seed 5168: the goalkeeper (robot 0) was left in goal, moved 10 cm by the placement
+        // (not enough to be seen placed), its tracked heading mid-way through the jump, 4.5 cm
+        // from home; the others placed, the ball still in their goal. The turn to the way home
+        // priced it above robot 2 placed 0.6 m off, which kept goal from out there.
+        let mut team = Team::default();
+        scene_of(Vec2::new(1.0, -0.2), Vec2::ZERO, &before, &theirs, |s| {
+            team.plan(&cfg, s, &[(0, Role::Goalkeeper)], Restart::None);
+        });
+        let left = [
+            RobotBelief {
+                position: Vec2::new(-1.29, 0.04),
+                heading: -0.35,
+                seen_at_s: 1.0 / 60.0,
+                ..before[0]
+            },
+            placed[1],
+            RobotBelief {
+                position: Vec2::new(-0.73, 0.32),
+                heading: -0.11,
+                seen_at_s: 1.0 / 60.0,
+                ..before[2]
+            },
+            placed[3],
+            placed[4],
+        ];
+        scene_of(Vec2::new(1.51, 0.06), Vec2::new(2.56, 0.42), &left, &theirs, |s| {
             team.plan(&cfg, s, &[], Restart::None);
         });
         assert_eq!(team.role(0), Some(Role::Goalkeeper), "{:?}", team.roles().collect::<Vec<_>>());
