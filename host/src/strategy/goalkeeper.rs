@@ -57,10 +57,14 @@ pub struct GoalkeeperConfig {
     /// not by a robot's clearance (opponents crowd our goal mouth).
     pub contests_opponents: bool,
     /// The goalie clears only a ball it can kick at the clear (T̂) before any opponent reaches
-    /// it (at the action selection's opponent speed); otherwise it keeps its place on the
-    /// bisector: going round the ball to clear it took it off its line, and the opponent there
-    /// first shot past it.
+    /// it (at the action selection's opponent speed), within the margin below; otherwise it
+    /// keeps its place on the bisector: going round the ball to clear it took it off its line,
+    /// and the opponent there first shot past it.
     pub clear_first: bool,
+    /// … or at most this much after them: T̂ prices the goalie's way round the ball, the
+    /// opponents' time is only their distance at a speed (tuning seeds against `cmu97`, both
+    /// teams with the rule: +0.79 and +0.79 at 0.6 s, +0.64 and +0.43 at 0), s.
+    pub clear_first_margin_s: f32,
 }
 
 impl Default for GoalkeeperConfig {
@@ -79,6 +83,7 @@ impl Default for GoalkeeperConfig {
             along_line_deg: 20.0,
             contests_opponents: true,
             clear_first: true,
+            clear_first_margin_s: 0.6,
         }
     }
 }

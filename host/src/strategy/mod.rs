@@ -465,11 +465,14 @@ fn kick_time(scene: &Scene, id: u8, target: Vec2) -> f32 {
         .map_or(f32::INFINITY, |r| action_selection::time_to_kick(scene, Scene::pose(r), target))
 }
 
-/// Whether our goalie `id` kicks the ball at `target` (T̂) before any opponent
-/// reaches it to clear it (always, with [`GoalkeeperConfig::clear_first`] off).
+/// Whether our goalie `id` kicks the ball at `target` (T̂) before any opponent reaches it, within
+/// [`GoalkeeperConfig::clear_first_margin_s`], to clear it (always, with
+/// [`GoalkeeperConfig::clear_first`] off).
 fn goalie_first(cfg: &StrategyConfig, scene: &Scene, id: u8, target: Vec2) -> bool {
     !cfg.goalkeeper.clear_first
-        || kick_time(scene, id, target) <= action_selection::opponents_time(&cfg.selection, scene, scene.ball)
+        || kick_time(scene, id, target)
+            <= action_selection::opponents_time(&cfg.selection, scene, scene.ball)
+                + cfg.goalkeeper.clear_first_margin_s
 }
 
 /// At most one defender clears (section 4's defenders that never get in each other's way): the
@@ -721,6 +724,19 @@ pub(crate) mod tests {
         assert!(matches!(goalie(&cfg, &far), Task::Shoot { .. }), "{:?}", goalie(&cfg, &far));
         let near = [Vec2::new(-1.08, 0.56)];
         assert!(matches!(goalie(&cfg, &near), Task::Cover { .. }), "{:?}", goalie(&cfg, &near));
+        // One coming from farther, 0.8 s off, within the margin of the race (T̂ says 1.15 s for
+        // the goalie facing upfield): cleared, but not without the margin.
+        let coming = [Vec2::new(-0.3, 0.65)];
+        assert!(matches!(goalie(&cfg, &coming), Task::Shoot { .. }), "{:?}", goalie(&cfg, &coming));
+        let no_margin = StrategyConfig {
+            goalkeeper: GoalkeeperConfig { clear_first_margin_s: 0.0, ..cfg.goalkeeper },
+            ..cfg
+        };
+        assert!(
+            matches!(goalie(&no_margin, &coming), Task::Cover { .. }),
+            "{:?}",
+            goalie(&no_margin, &coming)
+        );
         let off =
             StrategyConfig { goalkeeper: GoalkeeperConfig { clear_first: false, ..cfg.goalkeeper }, ..cfg };
         assert!(matches!(goalie(&off, &near), Task::Shoot { .. }), "{:?}", goalie(&off, &near));
