@@ -7,9 +7,10 @@
 //! goalkeeper and the defenders cover different angles). A slow ball in our box it clears, away
 //! from our goal, when it gets to it first (the strategy's `goalie_first`: T̂ to kick it
 //! against the opponents' reach time; an opponent there first shot past a goalie gone round
-//! the ball, off its line, and the goalie keeps its place instead); a ball already behind its line it blocks on the line at the ball, or at the
-//! post for one beside the goal on its way in along the end wall (it cannot get behind it, and
-//! keeping off it would leave its way in open). It holds still, as a wall, by a ball pinned
+//! the ball, off its line, and the goalie keeps its place instead); a ball already behind its
+//! line it blocks on the line at the ball, or at the post for one beside the goal on its way in
+//! along the end wall (it cannot get behind it, and keeping off it would leave its way in
+//! open). It holds still, as a wall, by a ball pinned
 //! between it and an opponent, and by a ball behind its line within its corners' reach when it
 //! is not heading along the line: turning there sweeps the ball in, or lets it squeeze past
 //! (the scrums at our goal line).
