@@ -711,6 +711,9 @@ impl Brain {
         let (action, t_star, task, note) = match task {
             // (A cover was turned into its goto above.)
             Task::Stop | Task::Cover { .. } => (Action::STILL, slot.t_star, slot.task, None),
+            Task::Press { toward } => {
+                (skills::press::press(&cx, &skills.press, pose, toward), slot.t_star, slot.task, None)
+            }
             Task::Goto { target, heading } if !(target.is_finite() && heading.is_finite()) => {
                 (Action::STILL, slot.t_star, Task::Stop, Some(Note::TaskRefused { id: r.id }))
             }

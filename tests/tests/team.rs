@@ -152,3 +152,53 @@ fn the_goalkeeper_gets_to_its_post_past_an_opponent_standing_by_it() {
     println!("contesting: {at}; kept off: {kept_off}");
     assert!(kept_off.y > at.y + 0.05, "kept off by the clearance it stands at {kept_off}, as near as {at}");
 }
+
+/// Our goalkeeper (robot 0) at its post facing along its line, the ball at rest against the end
+/// wall beside the goal at its back, and the simulator's chaser behind the ball pushing it along
+/// the wall into our goal mouth. Runs `seconds`; whether the ball went in.
+fn goalie_pushed_at_its_post(brace: bool, seconds: f64) -> bool {
+    let setup = Setup {
+        ball_xy: (-1.33, -0.40),
+        ball_velocity: (0.0, 0.0),
+        robots: vec![
+            RobotSetup {
+                team: TeamColor::Yellow,
+                id: 0,
+                x: -1.27,
+                y: -0.245,
+                heading: core::f32::consts::FRAC_PI_2,
+            },
+            RobotSetup {
+                team: TeamColor::Blue,
+                id: 0,
+                x: -1.28,
+                y: -0.52,
+                heading: core::f32::consts::FRAC_PI_2,
+            },
+        ],
+    };
+    let mut brain = BrainConfig::default();
+    if !brace {
+        brain.strategy.goalkeeper.brace_towards_line_deg = -1.0;
+    }
+    let mut lp = SimLoop::new(SimConfig::default(), &setup, brain).with_opponent(sim::Opponent::Chaser);
+    assert!(lp.brain.set_role(0, Role::Goalkeeper));
+    while lp.sim.time() < seconds {
+        lp.step();
+        if lp.events.iter().any(|e| matches!(e, Event::Game(GameEvent::Goal { .. }))) {
+            return true;
+        }
+    }
+    false
+}
+
+#[test]
+fn the_goalkeeper_pushed_at_its_post_presses_back_and_keeps_the_ball_out() {
+    // Braked only, the goalie was pushed along its line with the ball, and the ball went in
+    // behind it (the scrums at our goal line, issue 12).
+    assert!(!goalie_pushed_at_its_post(true, 10.0), "braced, the goalie let the ball in");
+    assert!(
+        goalie_pushed_at_its_post(false, 5.0),
+        "braked only, it kept the ball out: the case tests nothing"
+    );
+}

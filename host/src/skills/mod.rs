@@ -6,9 +6,11 @@
 //! - [`intercept`]: meet the moving ball at t* (section 2.3).
 //! - [`shoot`]: get behind the ball and kick it at a target (section 2.3's moving targets, with
 //!   section 4's kicker face).
+//! - [`press`]: stand ground against a push, driving straight into it.
 
 pub mod goto;
 pub mod intercept;
+pub mod press;
 pub mod shoot;
 
 use crate::{
@@ -51,6 +53,12 @@ pub enum Task {
     },
     /// Stand still.
     Stop,
+    /// Stand ground against a push at `toward` (a ball an opponent pushes at the robot): drive
+    /// straight into it with the face towards it, without turning ([`press`]).
+    Press {
+        /// What the robot is braced against, m.
+        toward: Vec2,
+    },
 }
 
 /// Every skill's configuration; all named values with units.
@@ -63,6 +71,8 @@ pub struct SkillsConfig {
     pub intercept: intercept::InterceptConfig,
     /// [`shoot`].
     pub shoot: shoot::ShootConfig,
+    /// [`press`].
+    pub press: press::PressConfig,
 }
 
 /// What every skill needs to know besides the robot's own state.

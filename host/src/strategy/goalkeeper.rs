@@ -16,7 +16,11 @@
 //! (the scrums at our goal line).
 
 use super::{Scene, angles};
-use crate::{geom::Vec2, skills::Task};
+use crate::{
+    control::motion::Pose,
+    geom::Vec2,
+    skills::{Task, press},
+};
 
 /// Configuration of [`keep`].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -66,6 +70,11 @@ pub struct GoalkeeperConfig {
     /// opponents' time is only their distance at a speed (tuning seeds against `cmu97`, both
     /// teams with the rule: +0.79 and +0.79 at 0.6 s, +0.64 and +0.43 at 0), s.
     pub clear_first_margin_s: f32,
+    /// A goalie holding a pinned ball that sits in front of one of its faces presses it back
+    /// (the skill `press`: straight into it, no turn) instead of only braking: braked, it was
+    /// pushed along the goal line with the ball and the ball went in. Only where that drives no
+    /// more than this far towards our goal line from along it, degrees; below 0 turns it off.
+    pub brace_towards_line_deg: f32,
 }
 
 impl Default for GoalkeeperConfig {
@@ -85,6 +94,7 @@ impl Default for GoalkeeperConfig {
             contests_opponents: true,
             clear_first: true,
             clear_first_margin_s: 0.6,
+            brace_towards_line_deg: 30.0,
         }
     }
 }
@@ -110,6 +120,11 @@ pub enum Keeping {
     /// Standing still as a wall: the ball pinned between the goalie and an opponent, or behind
     /// its line within reach of its corners while it is not heading along the line.
     Hold,
+    /// The pinned ball in front of a face, pressed back: driving straight into it.
+    Brace {
+        /// The ball, m.
+        ball: Vec2,
+    },
 }
 
 impl Keeping {
@@ -124,6 +139,7 @@ impl Keeping {
             Self::Position { at } => Task::Cover { target: at, heading: across },
             Self::Clear { target } => Task::Shoot { target },
             Self::Hold => Task::Stop,
+            Self::Brace { ball } => Task::Press { toward: ball },
         }
     }
 }
@@ -225,6 +241,14 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, heading: f32, block
         (p - scene.ball).length() < scene.robot.half_size_m + scene.ball_radius_m + cfg.pinned_gap_m
     };
     if cfg.pinned_gap_m > 0.0 && touching(me) && scene.theirs.iter().any(|&o| touching(o)) {
+        let pose = Pose { position: me, heading, reversing: false };
+        let towards_line = -press::direction(pose, scene.ball).x;
+        if cfg.brace_towards_line_deg >= 0.0
+            && press::on_a_face(scene.robot.half_size_m, pose, scene.ball)
+            && towards_line <= cfg.brace_towards_line_deg.to_radians().sin()
+        {
+            return Keeping::Brace { ball: scene.ball };
+        }
         return Keeping::Hold;
     }
     // A shot first: the speed towards our goal line (a ball rolling in along the line near a
@@ -474,6 +498,36 @@ mod tests {
         // And off: never held.
         let off = GoalkeeperConfig { pinned_gap_m: 0.0, ..cfg };
         scene_full(ball, Vec2::ZERO, &[pusher], |s| assert_ne!(keep(&off, s, me, ALONG, &[]), Keeping::Hold));
+    }
+
+    #[test]
+    fn a_ball_pushed_at_the_goalies_face_along_its_line_is_pressed_back() {
+        use crate::strategy::tests::scene_full;
+        let cfg = GoalkeeperConfig::default();
+        let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
+        // The goalie at its post facing along its line; the ball against the end wall at its
+        // back, an opponent beyond pushing it along the wall at our goal mouth: pressed back,
+        // straight into it (braked, the goalie was pushed along its line and the ball went in).
+        let me = Vec2::new(line_x_default(&cfg), -0.25);
+        let ball = Vec2::new(-hx + 0.021, -0.36);
+        let pusher = Vec2::new(-hx + 0.09, -0.47);
+        scene_full(ball, Vec2::ZERO, &[pusher], |s| {
+            let k = keep(&cfg, s, me, ALONG, &[]);
+            assert_eq!(k, Keeping::Brace { ball });
+            assert_eq!(k.task(ALONG), Task::Press { toward: ball });
+            // Facing upfield, the ball by its corner is not in front of a face: it holds.
+            assert_eq!(keep(&cfg, s, me, 0.0, &[]), Keeping::Hold);
+            // Turned off: it holds.
+            let off = GoalkeeperConfig { brace_towards_line_deg: -1.0, ..cfg };
+            assert_eq!(keep(&off, s, me, ALONG, &[]), Keeping::Hold);
+        });
+        // Facing upfield with the ball pinned at its back, between it and our goal line: pressing
+        // would drive the ball at our goal, so it holds.
+        let me = Vec2::new(-hx + 0.2, 0.0);
+        let ball = Vec2::new(me.x - 0.112, 0.0);
+        scene_full(ball, Vec2::ZERO, &[Vec2::new(ball.x, 0.12)], |s| {
+            assert_eq!(keep(&cfg, s, me, 0.0, &[]), Keeping::Hold);
+        });
     }
 
     #[test]
