@@ -52,8 +52,17 @@ pub struct SelectionConfig {
     /// defending area).
     pub pass_min_x: f32,
     /// The action chosen on the last tick has its value multiplied by this, so that the choice
-    /// does not flicker between near-equal actions.
+    /// does not flicker between near-equal actions. A value divides by the whole action's time
+    /// (the shot's travel to the goal too), so it is stickier than the same factor on T̂ alone:
+    /// at 2 it kept an active agent up to three times slower to the ball than another (with 1 s
+    /// of the ball's travel, 0.5 s against 1.5 s). 1.3 keeps about what
+    /// [`SelectionConfig::nearest_keep_bonus`]'s 2 keeps on T̂ (with the bracing goalie, on four
+    /// tuning sets against `no-decision`: −0.05 goals a match at 1.3, −0.20 at 2; against
+    /// `cmu97`: +0.52 at 1.3, +0.35 at 2).
     pub keep_bonus: f32,
+    /// Without the decision (`no-decision`, `cmu97`): the attacker nearest the ball (by T̂)
+    /// stays the active one until another's T̂ is this many times shorter.
+    pub nearest_keep_bonus: f32,
     /// The least time an action can take, s (keeps the value finite at the ball).
     pub min_time_s: f32,
     /// The least open fraction of their goal a shot is given: a goal the opponents shadow
@@ -74,7 +83,8 @@ impl Default for SelectionConfig {
             receive_s: 0.4,
             pass_back_m: 0.2,
             pass_min_x: -0.3,
-            keep_bonus: 2.0,
+            keep_bonus: 1.3,
+            nearest_keep_bonus: 2.0,
             min_time_s: 0.1,
             min_open_fraction: 0.05,
         }
@@ -320,6 +330,27 @@ mod tests {
         assert_eq!(
             select(&rows, Some(Choice::Shoot { by: 1 }), 1.25).map(|c| c.choice),
             Some(rows[1].choice)
+        );
+    }
+
+    #[test]
+    fn the_active_agent_goes_to_a_robot_three_times_quicker_to_the_ball() {
+        // Attacker 1 was active but is now 1.5 s from the ball, attacker 2 0.5 s; each shot then
+        // travels 1 s to the goal. The values differ by 5 : 3 only, and a keep bonus of 2 kept
+        // the slow one; the default hands the ball to the quick one.
+        let cfg = SelectionConfig::default();
+        let rows = [
+            Candidate { choice: Choice::Shoot { by: 1 }, pr_pass: 1.0, pr_shoot: 0.5, time_s: 1.5 + 1.0 },
+            Candidate { choice: Choice::Shoot { by: 2 }, pr_pass: 1.0, pr_shoot: 0.5, time_s: 0.5 + 1.0 },
+        ];
+        let previous = Some(Choice::Shoot { by: 1 });
+        assert_eq!(select(&rows, previous, cfg.keep_bonus).map(|c| c.choice), Some(rows[1].choice));
+        assert_eq!(select(&rows, previous, 2.0).map(|c| c.choice), Some(rows[0].choice));
+        // A robot only a little quicker does not take over.
+        let close = Candidate { time_s: 1.3 + 1.0, ..rows[1] };
+        assert_eq!(
+            select(&[rows[0], close], previous, cfg.keep_bonus).map(|c| c.choice),
+            Some(rows[0].choice)
         );
     }
 

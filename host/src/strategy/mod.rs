@@ -446,7 +446,11 @@ impl Team {
         let goal = Vec2::new(scene.field.half_length(), 0.0);
         let time = |a: &Attacker| action_selection::time_to_kick(scene, a.pose, goal);
         let keep = |a: &Attacker| {
-            if self.choice == Some(Choice::Shoot { by: a.id }) { 1.0 / cfg.selection.keep_bonus } else { 1.0 }
+            if self.choice == Some(Choice::Shoot { by: a.id }) {
+                1.0 / cfg.selection.nearest_keep_bonus
+            } else {
+                1.0
+            }
         };
         let choice = attackers
             .iter()
