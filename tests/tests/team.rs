@@ -109,25 +109,27 @@ fn the_goalkeeper_and_the_defender_never_put_the_ball_in_our_goal() {
     }
 }
 
+/// The ball at rest at `ball`, our robot 0 at `goalie` facing along its goal line (+y), their
+/// robot 0 at `opponent` (x, y, heading), field frame (m, rad).
+fn goalie_and_opponent(ball: (f32, f32), goalie: (f32, f32), opponent: (f32, f32, f32)) -> Setup {
+    let (x, y) = goalie;
+    let (ox, oy, heading) = opponent;
+    Setup {
+        ball_xy: ball,
+        ball_velocity: (0.0, 0.0),
+        robots: vec![
+            RobotSetup { team: TeamColor::Yellow, id: 0, x, y, heading: core::f32::consts::FRAC_PI_2 },
+            RobotSetup { team: TeamColor::Blue, id: 0, x: ox, y: oy, heading },
+        ],
+    }
+}
+
 /// Where our goalkeeper (robot 0, starting in the middle of its line) is after 2 s, with an
 /// opponent standing still by our post at (−1.20, −0.45) and the ball at rest by the end wall
 /// beside the goal below it, behind the goalie's line: it goes to block the ball at the post.
 /// Also whether the goalie's body touched the opponent's.
 fn goalie_by_a_crowded_post(contests: bool) -> (Vec2, bool) {
-    let setup = Setup {
-        ball_xy: (-1.345, -0.33),
-        ball_velocity: (0.0, 0.0),
-        robots: vec![
-            RobotSetup {
-                team: TeamColor::Yellow,
-                id: 0,
-                x: -1.27,
-                y: 0.0,
-                heading: core::f32::consts::FRAC_PI_2,
-            },
-            RobotSetup { team: TeamColor::Blue, id: 0, x: -1.20, y: -0.45, heading: 0.0 },
-        ],
-    };
+    let setup = goalie_and_opponent((-1.345, -0.33), (-1.27, 0.0), (-1.20, -0.45, 0.0));
     let mut brain = BrainConfig::default();
     brain.strategy.goalkeeper.contests_opponents = contests;
     let mut lp = SimLoop::new(SimConfig::default(), &setup, brain);
@@ -157,26 +159,8 @@ fn the_goalkeeper_gets_to_its_post_past_an_opponent_standing_by_it() {
 /// wall beside the goal at its back, and the simulator's chaser behind the ball pushing it along
 /// the wall into our goal mouth. Runs `seconds`; whether the ball went in.
 fn goalie_pushed_at_its_post(brace: bool, seconds: f64) -> bool {
-    let setup = Setup {
-        ball_xy: (-1.33, -0.40),
-        ball_velocity: (0.0, 0.0),
-        robots: vec![
-            RobotSetup {
-                team: TeamColor::Yellow,
-                id: 0,
-                x: -1.27,
-                y: -0.245,
-                heading: core::f32::consts::FRAC_PI_2,
-            },
-            RobotSetup {
-                team: TeamColor::Blue,
-                id: 0,
-                x: -1.28,
-                y: -0.52,
-                heading: core::f32::consts::FRAC_PI_2,
-            },
-        ],
-    };
+    let setup =
+        goalie_and_opponent((-1.33, -0.40), (-1.27, -0.245), (-1.28, -0.52, core::f32::consts::FRAC_PI_2));
     let mut brain = BrainConfig::default();
     if !brace {
         brain.strategy.goalkeeper.brace_towards_line_deg = -1.0;
