@@ -28,9 +28,7 @@ impl Default for PressConfig {
 
 /// The point `toward` in the robot's body frame: (forward, left), m.
 fn body(pose: Pose, toward: Vec2) -> Vec2 {
-    let (s, c) = pose.heading.sin_cos();
-    let d = toward - pose.position;
-    Vec2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
+    Vec2::from_angle(-pose.heading).rotate(toward - pose.position)
 }
 
 /// Whether `toward` lies in front of one of the two flat faces (front or back) of a robot of

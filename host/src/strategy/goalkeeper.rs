@@ -10,10 +10,12 @@
 //! the ball, off its line, and the goalie keeps its place instead); a ball already behind its
 //! line it blocks on the line at the ball, or at the post for one beside the goal on its way in
 //! along the end wall (it cannot get behind it, and keeping off it would leave its way in
-//! open). It holds still, as a wall, by a ball pinned
-//! between it and an opponent, and by a ball behind its line within its corners' reach when it
-//! is not heading along the line: turning there sweeps the ball in, or lets it squeeze past
-//! (the scrums at our goal line).
+//! open). It holds still, as a wall, by a ball pinned between it and an opponent (pressing it
+//! back, straight along its own axis, when the ball is in front of one of its faces and that
+//! does not drive it towards our goal line: braked, it was pushed along its line with the
+//! ball), and by a ball behind its line within its corners' reach when it is not heading along
+//! the line: turning there sweeps the ball in, or lets it squeeze past (the scrums at our goal
+//! line).
 
 use super::{Scene, angles};
 use crate::{
