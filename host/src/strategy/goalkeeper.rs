@@ -10,7 +10,8 @@
 //! the ball, off its line, and the goalie keeps its place instead); a ball already behind its
 //! line it blocks on the line at the ball, or at the post for one beside the goal on its way in
 //! along the end wall (it cannot get behind it, and keeping off it would leave its way in
-//! open). It holds still, as a wall, by a ball pinned between it and an opponent (pressing it
+//! open), and from in front of it, off it, when the goalie comes from upfield (the line's
+//! point beside the ball overlaps it). It holds still, as a wall, by a ball pinned between it and an opponent (pressing it
 //! back, straight along its own axis, when the ball is in front of one of its faces and that
 //! does not drive it towards our goal line: braked, it was pushed along its line with the
 //! ball), and by a ball behind its line within its corners' reach when it is not heading along
@@ -68,15 +69,22 @@ pub struct GoalkeeperConfig {
     /// keeps its place on the bisector: going round the ball to clear it took it off its line,
     /// and the opponent there first shot past it.
     pub clear_first: bool,
-    /// … or at most this much after them: T̂ prices the goalie's way round the ball, the
-    /// opponents' time is only their distance at a speed (tuning seeds against `cmu97`, both
-    /// teams with the rule: +0.79 and +0.79 at 0.6 s, +0.64 and +0.43 at 0), s.
+    /// … or at most this much after them, s. T̂ prices the goalie's way round the ball, the
+    /// opponents' time is only their distance at a speed. 0: at 0.6 s the goalie went into
+    /// scrums to clear and turned the ball in (tuning seeds against `chaser`, 600 matches: 12
+    /// own goals at 0.6 s, 5 at 0; against `cmu97` +0.52 and +0.46 in the mean of four sets).
     pub clear_first_margin_s: f32,
     /// A goalie holding a pinned ball that sits in front of one of its faces presses it back
     /// (the skill `press`: straight into it, no turn) instead of only braking: braked, it was
     /// pushed along the goal line with the ball and the ball went in. Only where that drives no
     /// more than this far towards our goal line from along it, degrees; below 0 turns it off.
     pub brace_towards_line_deg: f32,
+    /// A goalie upfield of a ball behind its line (its centre further from the ball than its
+    /// half size and the ball's radius) blocks it from in front, its face this far off the
+    /// ball, instead of going to its line at the ball: that point overlaps the ball, and a
+    /// goalie coming from upfield pushed it in. Arrived, it is still upfield by this gap, which
+    /// keeps it there; below 0 turns it off, m.
+    pub front_gap_m: f32,
 }
 
 impl Default for GoalkeeperConfig {
@@ -95,8 +103,9 @@ impl Default for GoalkeeperConfig {
             along_line_deg: 20.0,
             contests_opponents: true,
             clear_first: true,
-            clear_first_margin_s: 0.6,
+            clear_first_margin_s: 0.0,
             brace_towards_line_deg: 30.0,
+            front_gap_m: 0.03,
         }
     }
 }
@@ -273,7 +282,12 @@ pub fn keep(cfg: &GoalkeeperConfig, scene: &Scene, me: Vec2, heading: f32, block
             return Keeping::Hold;
         }
         let hg = scene.field.half_goal();
-        return Keeping::Save { entry: Vec2::new(x, scene.ball.y.clamp(-hg, hg)) };
+        let y = scene.ball.y.clamp(-hg, hg);
+        let face = scene.robot.half_size_m + scene.ball_radius_m;
+        if cfg.front_gap_m >= 0.0 && me.x - scene.ball.x > face {
+            return Keeping::Save { entry: Vec2::new(scene.ball.x + face + cfg.front_gap_m, y) };
+        }
+        return Keeping::Save { entry: Vec2::new(x, y) };
     }
     if clearable && (scene.ball - me).length() < cfg.engage_m && me.x < scene.ball.x {
         return clear;
@@ -435,6 +449,34 @@ mod tests {
         scene_with(Vec2::new(near, 0.1), Vec2::ZERO, |s| {
             assert!(s.ball.x > line_x(&cfg, s), "in front of the line");
             assert!(!matches!(keep(&cfg, s, Vec2::new(-1.0, 0.05), ALONG, &[]), Keeping::Save { .. }))
+        });
+    }
+
+    #[test]
+    fn a_goalie_from_upfield_blocks_a_ball_behind_its_line_from_in_front() {
+        let cfg = GoalkeeperConfig::default();
+        let hx = crate::geom::FieldGeometry::ROBOCUP99.half_length();
+        // The ball at rest 5 cm in front of the goal line, the goalie coming back from upfield
+        // (seed 5047 against chaser: it drove to its line through the ball and pushed it in).
+        scene_with(Vec2::new(-hx + 0.05, 0.02), Vec2::ZERO, |s| {
+            let face = s.robot.half_size_m + s.ball_radius_m;
+            for me in [Vec2::new(-1.10, -0.06), Vec2::new(-0.6, 0.3), Vec2::new(-1.15, 0.02)] {
+                match keep(&cfg, s, me, ALONG, &[]) {
+                    Keeping::Save { entry } => {
+                        // Standing there its face is off the ball (its line's point overlaps it).
+                        assert!(entry.x - s.ball.x > face, "from {me}: {entry}");
+                        assert!((entry.y - s.ball.y).abs() < 1e-5, "in front of the ball: {entry}");
+                        // Arrived there, it keeps the place.
+                        assert_eq!(keep(&cfg, s, entry, ALONG, &[]), Keeping::Save { entry });
+                    }
+                    k => panic!("from {me}: {k:?}"),
+                }
+            }
+            // Beside it on its line it still slides along the line to it.
+            match keep(&cfg, s, Vec2::new(-1.28, 0.25), ALONG, &[]) {
+                Keeping::Save { entry } => assert!((entry.x - line_x(&cfg, s)).abs() < 1e-5, "{entry}"),
+                k => panic!("{k:?}"),
+            }
         });
     }
 

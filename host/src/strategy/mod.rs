@@ -728,19 +728,16 @@ pub(crate) mod tests {
         assert!(matches!(goalie(&cfg, &far), Task::Shoot { .. }), "{:?}", goalie(&cfg, &far));
         let near = [Vec2::new(-1.08, 0.56)];
         assert!(matches!(goalie(&cfg, &near), Task::Cover { .. }), "{:?}", goalie(&cfg, &near));
-        // One coming from farther, 0.8 s off, within the margin of the race (T̂ says 1.15 s for
-        // the goalie facing upfield): cleared, but not without the margin.
+        // One coming from farther, 0.8 s off (T̂ says 1.15 s for the goalie facing upfield):
+        // it would be there first, and the goalie keeps its place; with a margin of 0.6 s in
+        // the race the goalie clears.
         let coming = [Vec2::new(-0.3, 0.65)];
-        assert!(matches!(goalie(&cfg, &coming), Task::Shoot { .. }), "{:?}", goalie(&cfg, &coming));
-        let no_margin = StrategyConfig {
-            goalkeeper: GoalkeeperConfig { clear_first_margin_s: 0.0, ..cfg.goalkeeper },
+        assert!(matches!(goalie(&cfg, &coming), Task::Cover { .. }), "{:?}", goalie(&cfg, &coming));
+        let margin = StrategyConfig {
+            goalkeeper: GoalkeeperConfig { clear_first_margin_s: 0.6, ..cfg.goalkeeper },
             ..cfg
         };
-        assert!(
-            matches!(goalie(&no_margin, &coming), Task::Cover { .. }),
-            "{:?}",
-            goalie(&no_margin, &coming)
-        );
+        assert!(matches!(goalie(&margin, &coming), Task::Shoot { .. }), "{:?}", goalie(&margin, &coming));
         let off =
             StrategyConfig { goalkeeper: GoalkeeperConfig { clear_first: false, ..cfg.goalkeeper }, ..cfg };
         assert!(matches!(goalie(&off, &near), Task::Shoot { .. }), "{:?}", goalie(&off, &near));
