@@ -11,12 +11,12 @@
 //! line it blocks on the line at the ball, or at the post for one beside the goal on its way in
 //! along the end wall (it cannot get behind it, and keeping off it would leave its way in
 //! open), and from in front of it, off it, when the goalie comes from upfield (the line's
-//! point beside the ball overlaps it). It holds still, as a wall, by a ball pinned between it and an opponent (pressing it
-//! back, straight along its own axis, when the ball is in front of one of its faces and that
-//! does not drive it towards our goal line: braked, it was pushed along its line with the
-//! ball), and by a ball behind its line within its corners' reach when it is not heading along
-//! the line: turning there sweeps the ball in, or lets it squeeze past (the scrums at our goal
-//! line).
+//! point beside the ball overlaps it). It holds still, as a wall, by a ball pinned between it
+//! and an opponent (pressing it back, straight along its own axis, when the ball is in front of
+//! one of its faces and that does not drive it towards our goal line: braked, it was pushed
+//! along its line with the ball), and by a ball behind its line within its corners' reach when
+//! it is not heading along the line: turning there sweeps the ball in, or lets it squeeze past
+//! (the scrums at our goal line).
 
 use super::{Scene, angles};
 use crate::{
@@ -71,8 +71,9 @@ pub struct GoalkeeperConfig {
     pub clear_first: bool,
     /// … or at most this much after them, s. T̂ prices the goalie's way round the ball, the
     /// opponents' time is only their distance at a speed. 0: at 0.6 s the goalie went into
-    /// scrums to clear and turned the ball in (tuning seeds against `chaser`, 600 matches: 12
-    /// own goals at 0.6 s, 5 at 0; against `cmu97` +0.52 and +0.46 in the mean of four sets).
+    /// scrums to clear and turned the ball in (tuning seeds against `chaser`, 600 matches, with
+    /// the stand-off of `front_gap_m`: 12 own goals at 0.6 s, 5 at 0; against `cmu97`, four
+    /// tuning sets, +0.46 in the mean at 0, +0.52 at 0.6 s before the stand-off).
     pub clear_first_margin_s: f32,
     /// A goalie holding a pinned ball that sits in front of one of its faces presses it back
     /// (the skill `press`: straight into it, no turn) instead of only braking: braked, it was
